@@ -44,6 +44,15 @@ def _best(fn, repeat: int) -> float:
     return best
 
 
+def _joint_jacobians_loop(robot, q) -> None:
+    """Only ``computeJointJacobians`` (the map's per-sample call) over ``q``."""
+    import pinocchio as pin
+
+    model, data = robot.model, robot.model.createData()
+    for i in range(len(q)):
+        pin.computeJointJacobians(model, data, q[i])
+
+
 def throughput(n: int, repeat: int) -> dict:
     """Samples per second of the map and of the bare Jacobian loop (same configurations)."""
     robot = stiffkit.load_robot("ur5")
@@ -52,6 +61,9 @@ def throughput(n: int, repeat: int) -> dict:
     out: dict = {"n": n}
     t_bare = _best(lambda: bare_jacobian_loop(robot, q), repeat)
     out["bare_us"] = 1e6 * t_bare / n
+    # the Pinocchio call the map makes per sample, alone in the same kind of loop
+    t_jj = _best(lambda: _joint_jacobians_loop(robot, q), repeat)
+    out["bare_joint_jacobians_us"] = 1e6 * t_jj / n
     for method in ("joints", "vjm"):
         t = _best(lambda m=method: stiffness_map(robot, q, method=m, progress=False,
                                                  chunk_size=10_000), repeat)
@@ -63,8 +75,8 @@ def throughput(n: int, repeat: int) -> dict:
     c = joint_compliances(robot)
     m = min(n, 10_000)
     qs = q[:m]
-    out["gather_us"] = 1e6 * _best(lambda: _gather(model, data, qs, fid, ()), repeat) / m
-    J = _gather(model, data, qs, fid, ())[0]
+    out["gather_us"] = 1e6 * _best(lambda: _gather(robot, data, qs, fid, ()), repeat) / m
+    J = _gather(robot, data, qs, fid, ())[0]
     from stiffkit.core.compliance import joint_cartesian_compliance
 
     out["compliance_us"] = 1e6 * _best(lambda: joint_cartesian_compliance(J, c), repeat) / m
@@ -153,12 +165,14 @@ def main(argv=None) -> int:
         return 0
     t, s, d = results["throughput"], results["streamed"], results["dask"]
     print(f"UR5, {t['n']} samples, one process (best of {args.repeat}):")
-    print(f"  bare computeFrameJacobian loop  {t['bare_us']:7.2f} us/sample")
+    print(f"  bare computeFrameJacobian loop  {t['bare_us']:7.2f} us/sample  (the reference)")
+    print(f"  bare computeJointJacobians loop {t['bare_joint_jacobians_us']:7.2f} us/sample  "
+          "(the map's per-sample call)")
     print(f"  joints map                      {t['joints_us']:7.2f} us/sample  "
           f"ratio {t['joints_ratio']:.2f}x (target >= 0.5x)")
     print(f"  vjm map                         {t['vjm_us']:7.2f} us/sample  "
           f"ratio {t['vjm_ratio']:.2f}x (target >= 0.25x)")
-    print(f"  joints breakdown: Jacobian loop + stacking {t['gather_us']:.2f}, C "
+    print(f"  joints breakdown: Jacobian loop + frame Jacobians {t['gather_us']:.2f}, C "
           f"{t['compliance_us']:.2f}, scalar_indices {t['indices_us']:.2f} us/sample; ratio "
           f"without the indices {t['joints_no_indices_ratio']:.2f}x")
     small, large = sorted(s)

@@ -179,10 +179,27 @@ def _sym3_eigvals(M: np.ndarray) -> np.ndarray:
     digits), are recomputed with LAPACK's ``eigvalsh``: every eigenvalue within 1e-9 relative
     (tests/test_indices.py).
     """
-    a00, a11, a22 = M[..., 0, 0], M[..., 1, 1], M[..., 2, 2]
-    a01 = 0.5 * (M[..., 0, 1] + M[..., 1, 0])
-    a02 = 0.5 * (M[..., 0, 2] + M[..., 2, 0])
-    a12 = 0.5 * (M[..., 1, 2] + M[..., 2, 1])
+    M = np.asarray(M, dtype=float)
+    lead = M.shape[:-2]
+    flat = M.reshape(-1, 9)
+    vals = _sym3_eigvals_rows(np.ascontiguousarray(flat[:, _SYM3_ENTRIES].T), flat)
+    return vals.reshape(lead + (3,))
+
+
+#: Entries (row-major index into a 3x3) of a00, a11, a22, a01, a10, a02, a20, a12, a21.
+_SYM3_ENTRIES = np.array([0, 4, 8, 1, 3, 2, 6, 5, 7])
+
+
+def _sym3_eigvals_rows(E: np.ndarray, flat: np.ndarray) -> np.ndarray:
+    """Eigenvalues (m, 3) from the entries ``E`` (9, m) in :data:`_SYM3_ENTRIES` order.
+
+    ``flat`` (m, 9) is the same matrices, row-major, for the LAPACK fallback. Working on
+    contiguous rows keeps every step a plain vector operation.
+    """
+    a00, a11, a22 = E[0], E[1], E[2]
+    a01 = 0.5 * (E[3] + E[4])
+    a02 = 0.5 * (E[5] + E[6])
+    a12 = 0.5 * (E[7] + E[8])
     q = (a00 + a11 + a22) / 3.0
     b00, b11, b22 = a00 - q, a11 - q, a22 - q
     p2 = (b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (a01 * a01 + a02 * a02 + a12 * a12)) / 6.0
@@ -196,14 +213,20 @@ def _sym3_eigvals(M: np.ndarray) -> np.ndarray:
     lo = q + 2.0 * p * np.cos(phi + 2.0 * np.pi / 3.0)
     mid = 3.0 * q - hi - lo
     vals = np.stack([lo, mid, hi], axis=-1)
-    scale = np.abs(vals).max(axis=-1)
+    scale = np.maximum(np.maximum(np.abs(lo), np.abs(mid)), np.abs(hi))
     # the cubic's closed form loses digits for a small eigenvalue (absolute error ~eps·λ_max)
     # and for nearly repeated ones (arccos near ±1): those samples go to LAPACK
     redo = ~((np.abs(lo) > 1e-4 * scale) & (np.abs(r) < 1.0 - 1e-6))
     if np.any(redo):
-        sym = 0.5 * (M[redo] + np.swapaxes(M[redo], -1, -2))
-        vals[redo] = np.linalg.eigvalsh(sym)
+        m = flat[redo].reshape(-1, 3, 3)
+        vals[redo] = np.linalg.eigvalsh(0.5 * (m + np.swapaxes(m, -1, -2)))
     return vals
+
+
+#: Row-major indices into a 6x6 of the translational (top-left) and rotational (bottom-right)
+#: 3x3 blocks.
+_BLOCKS = np.array([[6 * i + j for i in range(3) for j in range(3)],
+                    [6 * (i + 3) + (j + 3) for i in range(3) for j in range(3)]])
 
 
 def scalar_indices(C) -> dict[str, np.ndarray]:
@@ -215,26 +238,33 @@ def scalar_indices(C) -> dict[str, np.ndarray]:
     ``compliance_max``: the largest displacement per unit force [m/N].
     A singular block gives ``k_min = 0`` and ``condition = inf`` (no error: maps keep going).
     """
+    C = _as_compliance(C)
+    lead = C.shape[:-2]
+    flat = C.reshape(-1, 36)
+    m = len(flat)
+    # both 3x3 blocks of every sample side by side: one pass of the closed form over 2m
+    blocks = flat[:, _BLOCKS.ravel()].reshape(m, 2, 9)  # (m, block, entry)
+    E = np.ascontiguousarray(blocks[:, :, _SYM3_ENTRIES].transpose(2, 1, 0)).reshape(9, 2 * m)
+    vals = _sym3_eigvals_rows(E, blocks.transpose(1, 0, 2).reshape(2 * m, 9))
+    vals = np.clip(vals, 0.0, None).reshape(2, m, 3)
     out = {}
-    for prefix, block, cname in (("k", "translation", "compliance_max"),
-                                 ("kr", "rotation", "compliance_rot_max")):
-        M = translational_compliance(C) if block == "translation" else rotational_compliance(C)
-        vals = np.clip(_sym3_eigvals(M), 0.0, None)
-        top = vals[..., -1]
+    for b, (prefix, cname) in enumerate((("k", "compliance_max"), ("kr", "compliance_rot_max"))):
+        v = vals[b]
+        top = v[:, 2]
+        low = v[:, 0]
         with np.errstate(divide="ignore", invalid="ignore"):
             kmin = np.where(top > 0, 1.0 / np.where(top > 0, top, 1.0), np.inf)
-            low = vals[..., 0]
             ok = low > 1e-12 * top
             kmax = np.where(ok, 1.0 / np.where(ok, low, 1.0), np.inf)
-            tr = vals.sum(axis=-1)
+            tr = (v[:, 0] + v[:, 1]) + v[:, 2]
             kmean = np.where(tr > 0, 3.0 / np.where(tr > 0, tr, 1.0), np.inf)
         kmin = np.where(ok, kmin, 0.0)
-        out[f"{prefix}_min"] = kmin
-        out[f"{prefix}_max"] = kmax
-        out[f"{prefix}_mean"] = kmean
+        out[f"{prefix}_min"] = kmin.reshape(lead)
+        out[f"{prefix}_max"] = kmax.reshape(lead)
+        out[f"{prefix}_mean"] = kmean.reshape(lead)
         out["condition" if prefix == "k" else "condition_rot"] = np.where(
-            ok, kmax / np.where(ok, kmin, 1.0), np.inf)
-        out[cname] = top
+            ok, kmax / np.where(ok, kmin, 1.0), np.inf).reshape(lead)
+        out[cname] = np.ascontiguousarray(top).reshape(lead)
     return out
 
 

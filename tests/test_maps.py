@@ -42,20 +42,19 @@ from stiffkit.maps.compute import MapKernel, compute_block  # noqa: E402
 from stiffkit.maps.parts import PartStore  # noqa: E402
 from stiffkit.maps.recipe import RobotRecipe  # noqa: E402
 
-#: Map entries against single calls: relative to the largest entry of each matrix. Not bit for
-#: bit: the single call takes J from computeJointJacobians + getFrameJacobian, the map from
-#: computeFrameJacobian, and Pinocchio orders the floating-point operations differently
-#: (measured differences: at most 3e-16 of the largest entry).
-RTOL = 1e-14
-
-
-def _assert_close_per_sample(actual, expected, rtol=RTOL):
-    """|actual - expected| <= rtol * max|expected| of the same sample, entry by entry."""
+#: Map entries against single calls: bit for bit. The map repeats, on the stacked samples, the
+#: arithmetic of the single call (Pinocchio's computeJointJacobians, then getFrameJacobian's
+#: shift and the SE3 products in the same order; see stiffkit.maps.compute), so any difference
+#: is a bug, not round-off.
+def _assert_same_per_sample(actual, expected):
+    """Equal entry by entry; on failure, the largest difference relative to the sample."""
+    if np.array_equal(actual, expected):
+        return
     n = len(expected)
     err = np.abs(actual - expected).reshape(n, -1).max(axis=1)
     scale = np.abs(expected).reshape(n, -1).max(axis=1)
     worst = float(np.max(err / np.where(scale > 0, scale, 1.0)))
-    assert worst <= rtol, f"largest relative difference {worst:.3g} > {rtol:g}"
+    raise AssertionError(f"map differs from the single calls (largest relative {worst:.3g})")
 
 
 @pytest.fixture(scope="module")
@@ -70,6 +69,21 @@ def ur5_bearings(ur5):
     return ur5.with_spec(stiffkit.StiffnessSpec(joints, spec.links, spec.materials, spec.tip))
 
 
+@pytest.fixture(scope="module")
+def panda_tree(panda):
+    """Panda with its mimic tag removed: a tree (the fingers branch off the hand) of nv = 9,
+    taking the map's stacked path; joints off the tool's support must give zero columns."""
+    import re
+
+    xml = re.sub(r"<mimic[^>]*/>", "", panda.source.xml)
+    spec = panda.spec
+    joints = dict(spec.joints)
+    joints["panda_finger_joint2"] = stiffkit.JointSpec("panda_finger_joint2", 1.5e5)  # N/m
+    robot = stiffkit.load_robot(xml, stiffkit.StiffnessSpec(joints=joints, tip=spec.tip))
+    assert robot.nv == 9 and not robot.mimic_joints
+    return robot
+
+
 @pytest.fixture
 def dask_client():
     distributed = pytest.importorskip("distributed", reason="install stiffkit[distributed]")
@@ -81,7 +95,7 @@ def dask_client():
 
 # ------------------------------------------------------------------------------ entries
 @pytest.mark.parametrize("method", ["joints", "vjm"])
-@pytest.mark.parametrize("name", ["ur5", "planar", "ur5_bearings"])
+@pytest.mark.parametrize("name", ["ur5", "planar", "ur5_bearings", "panda", "panda_tree"])
 def test_entries_equal_single_calls(request, name, method):
     """Every map entry against single calls (independent path: KinematicState, methods/):
     C from ``cartesian_stiffness``, the tool position from ``KinematicState.frame_placement``,
@@ -94,19 +108,19 @@ def test_entries_equal_single_calls(request, name, method):
     q = ds.q.values
     single = [stiffkit.cartesian_stiffness(robot, qi, method=method) for qi in q]
     C = np.array([r.compliance for r in single])
-    _assert_close_per_sample(ds.compliance.values, C)
+    _assert_same_per_sample(ds.compliance.values, C)
     pos = np.array([stiffkit.KinematicState(robot, qi).frame_placement(robot.tip_frame)
                     .translation for qi in q])
-    np.testing.assert_allclose(ds.position.values, pos, rtol=0, atol=1e-14)
+    _assert_same_per_sample(ds.position.values, pos)
     ref = scalar_indices(C)
     for key, value in ref.items():
-        np.testing.assert_allclose(ds[key].values, value, rtol=1e-10, atol=0, err_msg=key)
+        np.testing.assert_array_equal(ds[key].values, value, err_msg=key)
     w_total = w + np.array([0.0, 0.0, -9.81 * m, 0, 0, 0])
     dx = np.array([stiffkit.deflection(robot, qi, w_total, method=method).displacement
                    for qi in q])
-    _assert_close_per_sample(ds.deflection.values, dx)
+    _assert_same_per_sample(ds.deflection.values, dx)
     ds_payload = stiffness_map(robot, q, method=method, payload=m, progress=False)
-    _assert_close_per_sample(ds_payload.deflection.values, payload_deflection(C, m))
+    _assert_same_per_sample(ds_payload.deflection.values, payload_deflection(C, m))
 
 
 def test_other_frame_and_no_spec(ur5):
@@ -116,10 +130,20 @@ def test_other_frame_and_no_spec(ur5):
                        progress=False)
     C = np.array([stiffkit.cartesian_stiffness(ur5, q, frame="forearm_link", method="vjm")
                   .compliance for q in ds.q.values])
-    _assert_close_per_sample(ds.compliance.values, C)
+    _assert_same_per_sample(ds.compliance.values, C)
     assert ds.attrs["frame"] == "forearm_link"
     with pytest.raises(stiffkit.SpecMissing, match="no stiffness spec"):
         stiffness_map(ur5.with_spec(None), np.zeros((2, 6)), progress=False)
+
+
+@pytest.mark.parametrize("frame", ["panda_leftfinger", "panda_rightfinger", "panda_link4"])
+def test_branch_frames_equal_single_calls(panda_tree, frame):
+    """Frames on a branch of a tree (a finger: its own prismatic column, not the other
+    finger's) and mid-chain, against single ``cartesian_stiffness(..., frame=...)`` calls."""
+    ds = stiffness_map(panda_tree, SobolSampler(24, seed=5), frame=frame, progress=False)
+    C = np.array([stiffkit.cartesian_stiffness(panda_tree, q, frame=frame).compliance
+                  for q in ds.q.values])
+    _assert_same_per_sample(ds.compliance.values, C)
 
 
 def test_attributes_and_units(ur5):

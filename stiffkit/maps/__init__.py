@@ -15,7 +15,7 @@
     stiffness_map(robot, SobolSampler(2**20, seed=1), scheduler="local", out="ur5.nc")
 
 Every map entry is the compliance ``stiffkit.cartesian_stiffness`` gives at that configuration
-(to round-off), at the frame's origin with world axes (``LOCAL_WORLD_ALIGNED``). The layout of a
+(bit for bit), at the frame's origin with world axes (``LOCAL_WORLD_ALIGNED``). The layout of a
 map and its files is described in :mod:`stiffkit.maps.dataset`.
 
 Optional packages are imported on first use: xarray, h5netcdf (with h5py), zarr and tqdm with

@@ -174,8 +174,8 @@ def stiffness_map(
     At every sample ``s``: :math:`C_s = J_s K_\theta^{-1} J_s^T` (``joints``) or
     :math:`C_s = J_s K_\theta^{-1} J_s^T + \sum_e X_{e,s} C_e X_{e,s}^T` (``vjm``), at
     ``frame``'s origin with world axes (``LOCAL_WORLD_ALIGNED``); each entry equals
-    ``stiffkit.cartesian_stiffness(robot, q_s, frame=frame, method=method).compliance`` to
-    round-off (see :mod:`stiffkit.maps.compute`).
+    ``stiffkit.cartesian_stiffness(robot, q_s, frame=frame, method=method).compliance`` bit for
+    bit (see :mod:`stiffkit.maps.compute`).
 
     Parameters
     ----------

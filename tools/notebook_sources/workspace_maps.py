@@ -24,16 +24,16 @@ ds = stiffness_map(robot, sampler, method="vjm", payload=5.0, progress=False)
 ds
 """),
 ("md", r"""
-Every entry is what a single `stiffkit.cartesian_stiffness` call gives at that configuration
-(to round-off: the map takes its Jacobians from `computeFrameJacobian`, the single call from
-`computeJointJacobians`, and Pinocchio orders the arithmetic differently):
+Every entry is what a single `stiffkit.cartesian_stiffness` call gives at that configuration,
+bit for bit: the map repeats the single call's floating-point operations, in the same order, on
+the stacked samples (see `stiffkit.maps.compute`):
 """),
 ("code", r"""
 i = 123
 single = stiffkit.cartesian_stiffness(robot, ds.q.values[i], method="vjm").compliance
 C = ds.compliance.values[i]
-print("largest difference / largest entry:", np.abs(C - single).max() / np.abs(single).max())
-np.testing.assert_allclose(C, single, rtol=0, atol=1e-14 * np.abs(single).max())
+print("identical to the single call:", np.array_equal(C, single))
+np.testing.assert_array_equal(C, single)
 print("tool at", ds.position.values[i], "m;  k_min =", f"{float(ds.k_min[i]):.4g}",
       ds.k_min.units, ";  deflection under 5 kg:", ds.deflection.values[i, :3] * 1e3, "mm")
 """),
