@@ -30,7 +30,7 @@ import numpy as np
 import stiffkit
 from stiffkit.indices import scalar_indices
 from stiffkit.maps import SobolSampler, stiffness_map
-from stiffkit.maps.compute import _gather, bare_jacobian_loop
+from stiffkit.maps.compute import _SUB_BLOCK, _gather, _Gathered, _plan, bare_jacobian_loop
 from stiffkit.maps.parallel import local_cluster
 from stiffkit.methods.joints import joint_compliances
 
@@ -75,8 +75,19 @@ def throughput(n: int, repeat: int) -> dict:
     c = joint_compliances(robot)
     m = min(n, 10_000)
     qs = q[:m]
-    out["gather_us"] = 1e6 * _best(lambda: _gather(robot, data, qs, fid, ()), repeat) / m
-    J = _gather(robot, data, qs, fid, ())[0]
+    plan = _plan(robot, fid, ())
+
+    def gather():  # in the kernel's sub-blocks, as compute_block runs it
+        g = _Gathered(np.empty((m, 6, model.nv)), np.empty((m, 3)), np.empty((0, 3, 3, m)),
+                      np.empty((0, 3, m)))
+        for a in range(0, m, _SUB_BLOCK):
+            b = min(a + _SUB_BLOCK, m)
+            _gather(plan, qs[a:b], _Gathered(g.J[a:b], g.pos[a:b], g.rot[..., a:b],
+                                             g.tra[..., a:b]))
+        return g
+
+    out["gather_us"] = 1e6 * _best(gather, repeat) / m
+    J = gather().J
     from stiffkit.core.compliance import joint_cartesian_compliance
 
     out["compliance_us"] = 1e6 * _best(lambda: joint_cartesian_compliance(J, c), repeat) / m

@@ -196,6 +196,12 @@ def test_sobol_sampler_seeded_within_limits(ur5):
     np.testing.assert_array_equal(q, lo + (hi - lo) * u)
     assert np.all(q >= lo) and np.all(q <= hi)
     np.testing.assert_array_equal(np.vstack([s.block(ur5, 0, 100), s.block(ur5, 100, 256)]), q)
+    # blocks in any order (the per-process engine moves forward, or starts again when asked
+    # for an earlier block), interleaved with another seed's blocks
+    other = SobolSampler(256, seed=6)
+    for a, b in [(200, 256), (40, 90), (90, 91), (91, 200), (0, 40), (150, 151)]:
+        np.testing.assert_array_equal(s.block(ur5, a, b), q[a:b])
+        other.block(ur5, b - 1, b)
 
 
 def test_continuous_joints_sampled_as_cos_sin():
@@ -281,6 +287,27 @@ def test_round_trip(planar, tmp_path, suffix):
     path = save_map(ds, tmp_path / f"g{suffix}", chunk_rows=7)
     back = load_map(path, lazy=False)
     xr.testing.assert_identical(ds, back)
+
+
+@pytest.mark.parametrize("raw", [True, False], ids=["chunk-files", "zarr-writes"])
+def test_streamed_zarr_equals_memory(ur5, tmp_path, monkeypatch, raw):
+    """A map streamed to Zarr (chunks written as plain chunk files, or through Zarr when the
+    layout check says no) read back with Zarr/xarray equals the in-memory map, including the
+    last, partial chunk (reference: the in-memory map; layout: the Zarr v3 specification,
+    checked here on the files: one chunk of 300 compliances is 300 x 36 x 8 bytes)."""
+    from stiffkit.maps import files
+
+    if not raw:
+        monkeypatch.setattr(files, "_raw_chunk_layout", lambda array_dir: None)
+    sampler, kw = SobolSampler(700, seed=4), dict(chunk_size=300, progress=False, payload=2.0)
+    reference = stiffness_map(ur5, sampler, **kw)
+    out = tmp_path / "s.zarr"
+    streamed = stiffness_map(ur5, sampler, out=out, **kw)
+    xr.testing.assert_identical(reference, streamed.load())
+    streamed.close()
+    chunk = out / "compliance" / "c" / "1" / "0" / "0"
+    assert chunk.stat().st_size == 300 * 36 * 8
+    assert not list(out.rglob(".*.tmp"))
 
 
 @pytest.mark.parametrize("suffix,workers", [(".nc", 1), (".zarr", 1), (".nc", 2)])

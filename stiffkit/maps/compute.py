@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import io
 from dataclasses import dataclass
+from typing import NamedTuple
 from collections import deque
 from itertools import repeat
 
@@ -125,12 +126,52 @@ def _supporting_columns(model, joint_id: int) -> np.ndarray:
     return np.array(sorted(cols), dtype=int)
 
 
-def _gather(robot: Robot, data, q: np.ndarray, fid: int, joint_ids: tuple[int, ...]):
-    """Loop over the samples: stacked Jacobians, frame positions, joint placements.
+class _Gathered(NamedTuple):
+    """One sub-block of samples out of :func:`_gather`."""
 
-    Returns ``J`` (n, 6, nv) at the frame's origin with world axes (``LOCAL_WORLD_ALIGNED``),
-    the frame position (n, 3) [m] and, for ``joint_ids``, the joint rotations (n, k, 3, 3) and
-    origins (n, k, 3) [m] in the world frame.
+    J: np.ndarray  # (m, 6, nv) at the frame origin, world axes
+    pos: np.ndarray  # (m, 3) frame origin in the world [m]
+    rot: np.ndarray  # (k, 3, 3, m) rotations of the requested joints (component-major)
+    tra: np.ndarray  # (k, 3, m) origins of the requested joints [m] (component-major)
+
+
+@dataclass(frozen=True, eq=False)
+class _Plan:
+    """What :func:`_gather` needs, prepared once per block of samples."""
+
+    model: object
+    data: object
+    fid: int
+    joint_ids: tuple[int, ...]
+    views: tuple | None  # memoryviews of data.J and of data.oMi[ids[0] .. ids[-1]], or None
+    cols: object  # supporting columns (an index array, or slice(None) for all)
+    parent_slot: int  # the frame's joint in the placement window
+    slots: list  # the requested joints in the placement window
+    tf: np.ndarray  # the frame's translation in its joint's frame [m]
+
+
+def _plan(robot: Robot, fid: int, joint_ids: tuple[int, ...]) -> _Plan:
+    model = robot.model
+    data = model.createData()
+    parent = model.frames[fid].parentJoint
+    ids = tuple(sorted(set(joint_ids) | {parent}))
+    jview = _world_jacobian_view(data, model.nv)
+    window = _placement_window(data, ids)
+    views = None
+    if not (parent == 0 or robot.mimic_joints or jview is None or window is None):
+        views = (jview, memoryview(window))
+    cols = _supporting_columns(model, parent)
+    cols = slice(None) if len(cols) == model.nv else cols  # a serial chain: all columns
+    return _Plan(model, data, fid, joint_ids, views, cols, parent - ids[0],
+                 [j - ids[0] for j in joint_ids], np.array(model.frames[fid].placement.translation))
+
+
+def _gather(plan: _Plan, q: np.ndarray, out: _Gathered) -> None:
+    """Frame Jacobians, frame positions and joint placements of the samples ``q`` (m, nq).
+
+    Writes into ``out`` (a :class:`_Gathered` of arrays for these samples): ``J`` (m, 6, nv) at the frame's origin with world axes
+    (``LOCAL_WORLD_ALIGNED``), the frame position (m, 3) [m] and, for ``joint_ids``, the joint
+    rotations and origins [m] in the world frame, component-major (samples last).
 
     Per sample, Pinocchio's ``computeJointJacobians`` (forward kinematics and the world-frame
     Jacobian ``data.J``, faster than ``computeFrameJacobian``) runs in a C-level ``map``, and
@@ -142,114 +183,99 @@ def _gather(robot: Robot, data, q: np.ndarray, fid: int, joint_ids: tuple[int, .
     single :class:`~stiffkit.state.KinematicState` bit for bit (tests/test_maps.py).
     Models with mimic joints, or another eigenpy memory layout, take :func:`_gather_loop`.
     """
-    model = robot.model
-    n, nv = len(q), model.nv
-    parent = model.frames[fid].parentJoint
-    ids = tuple(sorted(set(joint_ids) | {parent}))
-    jview = _world_jacobian_view(data, nv)
-    window = _placement_window(data, ids)
-    if n == 0 or parent == 0 or robot.mimic_joints or jview is None or window is None:
-        return _gather_loop(model, data, q, fid, joint_ids)
-    wview = memoryview(window)
-    cols = _supporting_columns(model, parent)
-    cols = slice(None) if len(cols) == nv else cols  # a serial chain: every column supports it
-    k = parent - ids[0]
-    sel = [j - ids[0] for j in joint_ids]
-    tf = np.array(model.frames[fid].placement.translation)
-    J = np.empty((n, 6, nv))
-    pos = np.empty((n, 3))
-    rot = np.empty((n, len(sel), 3, 3))
-    tra = np.empty((n, len(sel), 3))
-    for a in range(0, n, _SUB_BLOCK):  # sub-blocks keep the transposes in cache
-        b = min(a + _SUB_BLOCK, n)
-        m = b - a
-        buffer = io.BytesIO()
-        write = buffer.write
-        calls = map(pin.computeJointJacobians, repeat(model, m), repeat(data, m), q[a:b])
-        deque(zip(calls, map(write, repeat(jview, m)), map(write, repeat(wview, m))), maxlen=0)
-        record = np.frombuffer(buffer.getbuffer(), dtype=float).reshape(m, -1)
-        # component-major copy: every step below is a contiguous vector operation
-        rows = np.ascontiguousarray(record.T)
-        JW = rows[:6 * nv].reshape(nv, 6, m)[cols]  # (column, [linear, angular], sample)
-        se3 = rows[6 * nv:].reshape(-1, _SE3_DOUBLES, m)  # rotation column-major, translation
-        # oMf = oMi[parent] * placement: R t_f + t, summed in Eigen's order
-        Rp, tp = se3[k, :9], se3[k, 9:]
-        px, py, pz = (((Rp[i] * tf[0] + Rp[3 + i] * tf[1]) + Rp[6 + i] * tf[2]) + tp[i]
-                      for i in range(3))
-        # getFrameJacobian(LOCAL_WORLD_ALIGNED): linear -= p x angular, supporting columns
-        a0, a1, a2 = JW[:, 3], JW[:, 4], JW[:, 5]
-        Jt = np.empty((nv, 6, m)) if isinstance(cols, slice) else np.zeros((nv, 6, m))
-        Jt[cols, 0] = JW[:, 0] - (py * a2 - pz * a1)
-        Jt[cols, 1] = JW[:, 1] - (pz * a0 - px * a2)
-        Jt[cols, 2] = JW[:, 2] - (px * a1 - py * a0)
-        Jt[cols, 3:] = JW[:, 3:]
-        J[a:b] = Jt.transpose(2, 1, 0)
-        pos[a:b, 0], pos[a:b, 1], pos[a:b, 2] = px, py, pz
-        if sel:
-            rot[a:b] = se3[sel, :9].reshape(-1, 3, 3, m).transpose(3, 0, 2, 1)
-            tra[a:b] = se3[sel, 9:].transpose(2, 0, 1)
-    return J, pos, rot, tra
+    model, data = plan.model, plan.data
+    m, nv = len(q), model.nv
+    if m == 0 or plan.views is None:
+        return _gather_loop(model, data, q, plan.fid, plan.joint_ids, out)
+    jview, wview = plan.views
+    cols = plan.cols
+    buffer = io.BytesIO()
+    write = buffer.write
+    calls = map(pin.computeJointJacobians, repeat(model, m), repeat(data, m), q)
+    deque(zip(calls, map(write, repeat(jview, m)), map(write, repeat(wview, m))), maxlen=0)
+    record = np.frombuffer(buffer.getbuffer(), dtype=float).reshape(m, -1)
+    # component-major copy: every step below is a contiguous vector operation
+    rows = np.ascontiguousarray(record.T)
+    JW = rows[:6 * nv].reshape(nv, 6, m)[cols]  # (column, [linear, angular], sample)
+    se3 = rows[6 * nv:].reshape(-1, _SE3_DOUBLES, m)  # rotation column-major, translation
+    # oMf = oMi[parent] * placement: R t_f + t, summed in Eigen's order
+    tf = plan.tf
+    Rp, tp = se3[plan.parent_slot, :9], se3[plan.parent_slot, 9:]
+    px, py, pz = (((Rp[i] * tf[0] + Rp[3 + i] * tf[1]) + Rp[6 + i] * tf[2]) + tp[i]
+                  for i in range(3))
+    # getFrameJacobian(LOCAL_WORLD_ALIGNED): linear -= p x angular, supporting columns
+    a0, a1, a2 = JW[:, 3], JW[:, 4], JW[:, 5]
+    Jt = np.empty((nv, 6, m)) if isinstance(cols, slice) else np.zeros((nv, 6, m))
+    Jt[cols, 0] = JW[:, 0] - (py * a2 - pz * a1)
+    Jt[cols, 1] = JW[:, 1] - (pz * a0 - px * a2)
+    Jt[cols, 2] = JW[:, 2] - (px * a1 - py * a0)
+    Jt[cols, 3:] = JW[:, 3:]
+    out.J[...] = Jt.transpose(2, 1, 0)
+    out.pos[:, 0], out.pos[:, 1], out.pos[:, 2] = px, py, pz
+    if plan.joint_ids:
+        sel = plan.slots
+        out.rot[...] = se3[sel, :9].reshape(-1, 3, 3, m).transpose(0, 2, 1, 3)  # column-major
+        out.tra[...] = se3[sel, 9:]
 
 
-#: Samples per pass of :func:`_gather`'s loop (its buffers stay in the CPU cache).
+#: Samples per pass of the kernel (its buffers stay in the CPU cache).
 _SUB_BLOCK = 2048
 
 
-def _gather_loop(model, data, q: np.ndarray, fid: int, joint_ids: tuple[int, ...]):
+def _gather_loop(model, data, q: np.ndarray, fid: int, joint_ids: tuple[int, ...],
+                 out: _Gathered) -> None:
     """:func:`_gather` with a Python loop: ``computeJointJacobians``,
     ``updateFramePlacements`` and ``getFrameJacobian`` per sample, as
     :class:`~stiffkit.state.KinematicState` does (any model, any eigenpy)."""
-    n, nv = len(q), model.nv
+    nv = model.nv
     lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-    J = np.empty((n, 6, nv))
-    pos = np.empty((n, 3))
-    rot = np.empty((n, len(joint_ids), 3, 3))
-    tra = np.empty((n, len(joint_ids), 3))
-    for i in range(n):
+    J, pos, rot, tra = out
+    for i in range(len(q)):
         pin.computeJointJacobians(model, data, q[i])
         pin.updateFramePlacements(model, data)
         J[i] = np.reshape(pin.getFrameJacobian(model, data, fid, lwa), (6, nv))
         pos[i] = data.oMf[fid].translation
         for k, j in enumerate(joint_ids):
-            rot[i, k] = data.oMi[j].rotation
-            tra[i, k] = data.oMi[j].translation
-    return J, pos, rot, tra
+            rot[k, :, :, i] = data.oMi[j].rotation
+            tra[k, :, i] = data.oMi[j].translation
 
 
-def _cross(p: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """``p × v`` over leading axes (..., 3), in Eigen's ``cross`` order of operations."""
-    return np.stack([p[..., 1] * v[..., 2] - p[..., 2] * v[..., 1],
-                     p[..., 2] * v[..., 0] - p[..., 0] * v[..., 2],
-                     p[..., 0] * v[..., 1] - p[..., 1] * v[..., 0]], axis=-1)
-
-
-def _add_elements(C, elements, joint_ids, rot, tra, pos) -> np.ndarray:
-    r"""``C + Σ_e X_e C_e X_eᵀ`` (n, 6, 6) at the frame origin, world axes.
+def _add_elements(C, elements, joint_ids, g: _Gathered) -> np.ndarray:
+    r"""``C + Σ_e X_e C_e X_eᵀ`` (m, 6, 6) at the frame origin, world axes.
 
     Element by element, in the order of :func:`stiffkit.links.compliant_elements`, with the
     arithmetic of :func:`stiffkit.links.element_transform` (Pinocchio's SE3 product
     ``oMe = oMi · placement`` and action matrix ``[[R, [p]× R], [0, R]]``, ``p`` the element
-    origin relative to the frame origin) followed by the same NumPy products as
-    :func:`stiffkit.methods.vjm.vjm_compliance`, so that each sample equals the single call
-    bit for bit.
+    origin relative to the frame origin, built component-major) followed by the same NumPy
+    products as :func:`stiffkit.methods.vjm.vjm_compliance`, so that each sample equals the
+    single call bit for bit.
     """
-    n = len(C)
+    m = len(C)
     slot = {j: k for k, j in enumerate(joint_ids)}
-    X = np.zeros((n, 6, 6))
+    pos = np.ascontiguousarray(g.pos.T)  # (3, m)
+    Xc = np.zeros((6, 6, m))
+    X = np.empty((m, 6, 6))
+    Ce = np.empty((m, 6, 6))
+    half = np.empty((m, 6, 6))
     for e in elements:
-        Ri, ti = rot[:, slot[e.joint_id]], tra[:, slot[e.joint_id]]
+        Ri, ti = g.rot[slot[e.joint_id]], g.tra[slot[e.joint_id]]  # (3, 3, m), (3, m)
         Re = np.array(e.placement.rotation)
         te = np.array(e.placement.translation)
-        # oMe = oMi * placement (Eigen: rotation product, then R t + t)
-        R = (Ri[:, :, 0, None] * Re[0] + Ri[:, :, 1, None] * Re[1]) + Ri[:, :, 2, None] * Re[2]
-        t = ((Ri[:, :, 0] * te[0] + Ri[:, :, 1] * te[1]) + Ri[:, :, 2] * te[2]) + ti
-        p = t - pos
-        X[:, :3, :3] = R
-        X[:, 3:, 3:] = R
-        X[:, :3, 3:] = _cross(p[:, None, :], np.swapaxes(R, -1, -2)).swapaxes(-1, -2)
-        Ce = X @ e.compliance @ np.swapaxes(X, -1, -2)
-        Ce = 0.5 * (Ce + np.swapaxes(Ce, -1, -2))
-        C = C + Ce
+        # oMe = oMi * placement (Eigen: rotation product, then R t + t), entry by entry
+        R = ((Ri[:, 0, None] * Re[0, :, None] + Ri[:, 1, None] * Re[1, :, None])
+             + Ri[:, 2, None] * Re[2, :, None])
+        p = (((Ri[:, 0] * te[0] + Ri[:, 1] * te[1]) + Ri[:, 2] * te[2]) + ti) - pos
+        Xc[:3, :3] = R
+        Xc[3:, 3:] = R
+        # the action matrix's upper-right block, column by column: p x R[:, b]
+        Xc[0, 3:] = p[1, None] * R[2] - p[2, None] * R[1]
+        Xc[1, 3:] = p[2, None] * R[0] - p[0, None] * R[2]
+        Xc[2, 3:] = p[0, None] * R[1] - p[1, None] * R[0]
+        X[...] = Xc.transpose(2, 0, 1)
+        np.matmul(X @ e.compliance, np.swapaxes(X, -1, -2), out=Ce)
+        np.add(Ce, np.swapaxes(Ce, -1, -2), out=half)
+        half *= 0.5
+        C = C + half
     return C
 
 
@@ -264,18 +290,25 @@ def compute_block(robot: Robot, q: np.ndarray, kernel: MapKernel) -> dict[str, n
         frame; every :func:`~stiffkit.indices.scalar_indices` entry (n,); and ``deflection``
         (n, 6) [m, rad] ``= C w`` when the kernel has a wrench.
     """
-    model = robot.model
-    data = model.createData()
     fid = robot.frame_id(kernel.frame)
     q = np.ascontiguousarray(q, dtype=float)
+    n = len(q)
     c = joint_compliances(robot)
     elements = compliant_elements(robot, kernel.frame) if kernel.method == "vjm" else ()
     joint_ids = tuple(sorted({e.joint_id for e in elements}))
-    J, pos, rot, tra = _gather(robot, data, q, fid, joint_ids)
-    C = joint_cartesian_compliance(J, c)
+    plan = _plan(robot, fid, joint_ids)
+    # the Pinocchio loop and C in sub-blocks (their buffers stay in the CPU cache), the rest
+    # on the whole block (fewer NumPy calls)
+    g = _Gathered(np.empty((n, 6, robot.nv)), np.empty((n, 3)),
+                  np.empty((len(joint_ids), 3, 3, n)), np.empty((len(joint_ids), 3, n)))
+    C = np.empty((n, 6, 6))
+    for a in range(0, n, _SUB_BLOCK):
+        b = min(a + _SUB_BLOCK, n)
+        _gather(plan, q[a:b], _Gathered(g.J[a:b], g.pos[a:b], g.rot[..., a:b], g.tra[..., a:b]))
+        C[a:b] = joint_cartesian_compliance(g.J[a:b], c)
     if elements:
-        C = _add_elements(C, elements, joint_ids, rot, tra, pos)
-    out = {"q": q, "compliance": C, "position": pos}
+        C = _add_elements(C, elements, joint_ids, g)
+    out = {"q": q, "compliance": C, "position": g.pos}
     out.update(scalar_indices(C))
     if kernel.wrench is not None:
         out["deflection"] = C @ kernel.wrench

@@ -130,7 +130,8 @@ def local_cluster(n_workers: int, **kwargs):
     options = dict(n_workers=n_workers, threads_per_worker=1, processes=True,
                    dashboard_address=None)
     options.update(kwargs)
-    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+                          "distributed.worker.profile.enabled": False}):
         return distributed.LocalCluster(**options)
 
 

@@ -234,12 +234,26 @@ class SobolSampler(_BoxSampler):
     """
 
     def _unit(self, d: int, start: int, stop: int) -> np.ndarray:
-        engine = _sobol(d, self.seed)
-        if start:
-            engine.fast_forward(start)
+        # scipy's fast_forward walks the sequence point by point (6 ms to reach 10^6), so the
+        # engine of this process is kept where the last block left it: blocks taken in order
+        # (as a serial map, or a worker of a parallel one, takes them) cost O(N) in all
+        key = (d, self.seed)
+        engine, position = _SOBOL_ENGINES.pop(key, (None, 0))
+        if engine is None or position > start:
+            engine, position = _sobol(d, self.seed), 0
+        if start > position:
+            engine.fast_forward(start - position)
         with warnings.catch_warnings():  # the power-of-two advice applies to n, not to a block
             warnings.filterwarnings("ignore", message=".*balance properties.*")
-            return engine.random(stop - start)
+            out = engine.random(stop - start)
+        if len(_SOBOL_ENGINES) >= 4:
+            _SOBOL_ENGINES.clear()
+        _SOBOL_ENGINES[key] = (engine, stop)
+        return out
+
+
+#: Per process: the Sobol' engine of each (dimension, seed) and its position (next index).
+_SOBOL_ENGINES: dict[tuple[int, int], tuple[object, int]] = {}
 
 
 @dataclass(frozen=True, eq=False)
