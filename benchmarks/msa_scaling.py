@@ -16,7 +16,9 @@ Usage::
     python benchmarks/msa_scaling.py --quick    # 10 ... 1,000 elements
 
 Needs numpy and scipy; compares with ``openseespy`` and ``PyNiteFEA`` where installed, and
-times stiffkit's ``splu`` fallback beside its ``auto`` back-end (PARDISO with ``pypardiso``).
+times stiffkit's ``band`` and ``splu`` back-ends beside ``auto`` (which takes PARDISO with
+``pypardiso`` installed, for large models). Every code solves the same frames, so the memory
+and time ratios are side by side (OpenSees runs up to 100,000 elements: about 20 s there).
 """
 
 from __future__ import annotations
@@ -41,7 +43,7 @@ ROOF_LOAD = (1.0e3, 0.5e3, -1.0e4)  # [N]
 
 #: (nx, ny, nz) bays long, bays deep, storeys, and the largest size each peer is run at
 SIZES = [(1, 1, 1), (9, 1, 2), (18, 3, 5), (54, 3, 5), (181, 3, 5), (545, 3, 5), (1817, 3, 5)]
-PEER_LIMITS = {"pynite": 3_100, "opensees_BandGeneral": 31_000}
+PEER_LIMITS = {"pynite": 3_100, "opensees_SparseSYM": 31_000}  # SparseSYM crashes at 100k
 
 
 def frame(nx: int, ny: int, nz: int):
@@ -161,11 +163,8 @@ def worker(code: str, size) -> None:
 
 # --------------------------------------------------------------------------- driver
 def available_codes() -> list[str]:
-    codes = []
+    codes = ["stiffkit_auto", "stiffkit_band", "stiffkit_splu"]
     have = importlib.util.find_spec
-    if have("pypardiso") is not None or have("sksparse") is not None:
-        codes.append("stiffkit_auto")
-    codes.append("stiffkit_splu")
     if have("openseespy") is not None:
         codes += ["opensees_BandGeneral", "opensees_UmfPack", "opensees_SparseSYM"]
     if have("Pynite") is not None:
@@ -228,7 +227,7 @@ def _print_row(row, codes, header: bool) -> None:
 
 
 def _print_ratios(rows, codes) -> None:
-    ours = "stiffkit_auto" if "stiffkit_auto" in codes else "stiffkit_splu"
+    ours = "stiffkit_auto"
     others = [c for c in codes if c != ours]
     print(f"\nratio = time of the other code / time of {ours} (> 1: stiffkit is faster)")
     print(f"{'elements':>9} " + " ".join(f"{c:>21}" for c in others) + f" {'rel. Δ max|u|':>14}")

@@ -131,7 +131,7 @@ def test_unknown_backend():
     s = Structure(NODES, _frame(), supports=[Support(0)])
     with pytest.raises(
         InputError,
-        match="unknown solver backend 'umfpack'; valid: auto, cholmod, pardiso, splu, dense",
+        match="unknown solver backend 'umfpack'; valid: auto, cholmod, pardiso, band, splu, dense",
     ):
         Analysis(s, backend="umfpack")
 

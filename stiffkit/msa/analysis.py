@@ -14,11 +14,12 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import InputError
-from .assembly import assemble_reduced, element_dofs, element_matrices, symmetric_from_lower
+from .assembly import assemble_reduced, element_dofs, symmetric_from_lower
 from .beam import local_end_forces, to_global, to_local
 from .constraints import build_dof_map
 from .loads import LoadCase, load_vector
-from .ordering import fill_reducing_order
+from .backends import BAND_MAX, prefer_band
+from .ordering import band_order, fill_reducing_order
 from .results import StaticResult
 from .singular import diagnose
 from .solver import Factorization, NumericallySingular, choose_backend
@@ -33,7 +34,7 @@ class Analysis:
     Parameters
     ----------
     structure : Structure
-    backend : {"auto", "cholmod", "pardiso", "splu", "dense"}
+    backend : {"auto", "cholmod", "pardiso", "band", "splu", "dense"}
         Sparse factorisation (see :mod:`stiffkit.msa.solver`).
 
     Attributes
@@ -69,13 +70,21 @@ class Analysis:
         self.backend = "none"
         if dofmap.n_reduced:
             self.backend = choose_backend(backend, dofmap.n_reduced)
-            perm = fill_reducing_order(
-                structure.n_nodes, self._node_edges(), dofmap.master // 6, self.backend
-            )
+            perm = None
+            if backend == "auto" and prefer_band(self.backend, dofmap.n_reduced):
+                # a slender structure goes to the band solver when its band is narrow
+                band_perm, half_bandwidth = band_order(
+                    structure.n_nodes, self._node_edges(), dofmap.master // 6)
+                if half_bandwidth <= BAND_MAX:
+                    self.backend, perm = "band", band_perm
+            if perm is None:
+                perm = fill_reducing_order(
+                    structure.n_nodes, self._node_edges(), dofmap.master // 6, self.backend
+                )
             if np.any(perm != np.arange(perm.size)):
                 dofmap = dofmap.permuted(perm)  # assemble directly in the factorisation order
         self.dofmap = dofmap
-        self._lower = assemble_reduced(structure, dofmap, element_matrices(structure), lower=True)
+        self._lower = assemble_reduced(structure, dofmap, lower=True)  # chunk by chunk
         self._stiffness = None
         if dofmap.n_reduced == 0:
             return
@@ -241,7 +250,7 @@ def solve(structure: Structure, load_case: LoadCase, *, backend: str = "auto") -
     structure : Structure
     load_case : LoadCase
         Nodal wrenches [N, N·m] and line loads [N/m].
-    backend : {"auto", "cholmod", "pardiso", "splu", "dense"}
+    backend : {"auto", "cholmod", "pardiso", "band", "splu", "dense"}
 
     Returns
     -------

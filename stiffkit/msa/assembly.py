@@ -26,11 +26,17 @@ def element_dofs(pairs: np.ndarray) -> np.ndarray:
     return (6 * pairs[:, :, None] + np.arange(6)).reshape(-1, 12)
 
 
-def element_matrices(structure) -> np.ndarray:
-    """Global 12×12 stiffness of every frame element [N/m, N/rad, N·m/rad], ``(n, 12, 12)``."""
+def element_matrices(structure, subset=slice(None)) -> np.ndarray:
+    """Global 12×12 stiffness of the frame elements ``subset`` (all by default)
+    [N/m, N/rad, N·m/rad], ``(n, 12, 12)``."""
     el = structure.elements
-    k = local_stiffness(structure.lengths, el.E, el.G, el.A, el.Iy, el.Iz, el.J)
-    return rotate_to_global(k, structure.rotations)
+    k = local_stiffness(structure.lengths[subset], el.E[subset], el.G[subset], el.A[subset],
+                        el.Iy[subset], el.Iz[subset], el.J[subset])
+    return rotate_to_global(k, structure.rotations[subset])
+
+
+#: Elements per pass of :func:`assemble_reduced` (bounds its temporaries: about 25 MB).
+ASSEMBLY_CHUNK = 16_384
 
 
 def _triplets(structure, k_elements: np.ndarray | None = None):
@@ -99,21 +105,29 @@ def assemble_reduced(
     scipy.sparse.csc_matrix
         ``(n_reduced, n_reduced)`` [N/m, N/rad, N·m/rad].
     """
-    if k_elements is None:
-        k_elements = element_matrices(structure)
     n = dofmap.n_reduced
     itype = np.int32 if 6 * structure.n_nodes < 2**31 - 1 else np.int64
     plain = dofmap.plain.astype(itype)
     red = plain[element_dofs(structure.elements.connectivity)]
     clean = (red >= 0).all(axis=1)
-    # (n, 78): entries on and above the element diagonal (np.take: 3x faster than indexing)
-    upper = np.take(k_elements.reshape(-1, 144), _FLAT_UPPER, axis=1)
-    rc = red[clean]
-    ri, rj = np.take(rc, _IU, axis=1), np.take(rc, _JU, axis=1)
-    rr = [np.maximum(ri, rj).reshape(-1)]
-    cc = [np.minimum(ri, rj).reshape(-1)]
-    vv = [(upper if clean.all() else upper[clean]).reshape(-1)]
-    rows, cols, vals = _triplets_subset(structure, k_elements, ~clean, itype)
+    rr, cc, vv = [], [], []
+    # the elements off supports and joint clusters, a chunk at a time (the element matrices of
+    # a chunk and their 78 entries on and above the diagonal, then only the triplets are kept)
+    index = np.flatnonzero(clean)
+    for a in range(0, index.size, ASSEMBLY_CHUNK):
+        part = index[a:a + ASSEMBLY_CHUNK]
+        k = element_matrices(structure, part) if k_elements is None else k_elements[part]
+        upper = np.take(k.reshape(-1, 144), _FLAT_UPPER, axis=1)  # np.take: 3x faster
+        del k
+        rc = red[part]
+        ri, rj = np.take(rc, _IU, axis=1), np.take(rc, _JU, axis=1)
+        rr.append(np.maximum(ri, rj).reshape(-1))
+        cc.append(np.minimum(ri, rj).reshape(-1))
+        vv.append(upper.reshape(-1))
+        del upper, rc, ri, rj
+    rest = np.flatnonzero(~clean)
+    k_rest = element_matrices(structure, rest) if k_elements is None else k_elements[rest]
+    rows, cols, vals = _triplets_subset(structure, k_rest, rest, itype)
     if rows.size:
         pr, pc = plain[rows], plain[cols]
         fast = (pr >= pc) & (pc >= 0)
@@ -127,8 +141,12 @@ def assemble_reduced(
             rr.append(er[keep].astype(itype))
             cc.append(ec[keep].astype(itype))
             vv.append(ev[keep])
+    if not rr:
+        rr, cc, vv = [np.zeros(0, itype)], [np.zeros(0, itype)], [np.zeros(0)]
     rr, cc, vv = (np.concatenate(x) if len(x) > 1 else x[0] for x in (rr, cc, vv))
-    low = sp.coo_matrix((vv, (rr, cc)), shape=(n, n)).tocsc()
+    low = sp.coo_matrix((vv, (rr, cc)), shape=(n, n))
+    del rr, cc, vv
+    low = low.tocsc()
     return low if lower else symmetric_from_lower(low)
 
 
@@ -138,9 +156,10 @@ def symmetric_from_lower(low: sp.csc_matrix) -> sp.csc_matrix:
 
 
 def _triplets_subset(structure, k_elements, subset, itype):
-    """COO triplets (full DOF numbering) of the elements in ``subset`` and of joint springs."""
+    """COO triplets (full DOF numbering) of the elements in ``subset`` (``k_elements``: their
+    matrices) and of joint springs."""
     pairs = [structure.elements.connectivity[subset]]
-    mats = [k_elements[subset]]
+    mats = [k_elements]
     if structure.joints:
         kj = joint_spring_matrices(structure.joints)
         keep = np.abs(kj).reshape(len(kj), -1).max(axis=1) > 0

@@ -4,13 +4,20 @@ Back-ends, fastest first where importable:
 
 * ``"pardiso"`` — Intel MKL PARDISO, symmetric positive definite (``pypardiso``);
 * ``"cholmod"`` — Cholesky of SuiteSparse (``scikit-sparse``), simplicial or supernodal;
+* ``"band"`` — LAPACK's banded Cholesky (``dpbtrf``/``dpbtrs`` through SciPy) of the matrix
+  in a reverse Cuthill–McKee order: for structures that are long and slender (towers,
+  multi-bay frames, serial robots) its cost is ``n b²`` for a half-bandwidth of ``b`` unknowns,
+  with no symbolic phase; always present;
 * ``"splu"`` — SciPy's SuperLU in symmetric mode without row pivoting (an :math:`LDL^T` in
   effect); always present;
 * ``"dense"`` — LAPACK Cholesky of the dense matrix, for robot-sized models.
 
 ``"auto"`` picks dense below :data:`DENSE_SIZE` unknowns, splu below :data:`SMALL_SIZE`,
-else pardiso, else cholmod, else splu. Each back-end takes the *lower triangle* (CSC, with
-the diagonal) of a matrix already in a fill-reducing order, so none of them reorders.
+else pardiso, else cholmod, else splu — except that a structure whose reverse Cuthill–McKee
+half-bandwidth is at most :data:`BAND_MAX` unknowns goes to band instead of splu, and instead
+of pardiso or cholmod below :data:`BAND_OVER_SPARSE_SIZE` unknowns (:func:`prefer_band`). Each
+back-end takes the *lower triangle* (CSC, with the diagonal) of a matrix already in a
+fill-reducing order, so none of them reorders.
 """
 
 from __future__ import annotations
@@ -31,7 +38,7 @@ from ..errors import InputError, MissingExtra
 
 __all__ = ["BACKENDS", "available_backends", "choose_backend", "make_factor"]
 
-BACKENDS = ("auto", "cholmod", "pardiso", "splu", "dense")
+BACKENDS = ("auto", "cholmod", "pardiso", "band", "splu", "dense")
 #: Below this many unknowns ``"auto"`` uses a dense LAPACK Cholesky (robot-sized models).
 DENSE_SIZE = 200
 #: Below this many unknowns ``"auto"`` uses SuperLU (the others' set-up costs more than it saves).
@@ -40,6 +47,13 @@ SMALL_SIZE = 500
 PARDISO_THREADED_SIZE = 150_000
 #: From this many unknowns on, CHOLMOD factorises supernodally (simplicial below: faster there).
 CHOLMOD_SUPERNODAL_SIZE = 50_000
+#: ``"auto"`` takes the band back-end (when neither PARDISO nor CHOLMOD is installed) up to this
+#: half-bandwidth [unknowns]: its ``n b²`` flops then stay below 1e5 per unknown. Measured on the
+#: 100,000-element frame of ``benchmarks/msa_scaling.py`` (b = 131): band 1.0 s and 0.4 GiB,
+#: SuperLU 2.4 s and 0.7 GiB.
+BAND_MAX = 300
+#: Below this many unknowns ``"auto"`` prefers a narrow band to PARDISO and CHOLMOD.
+BAND_OVER_SPARSE_SIZE = 10_000
 
 
 class NumericallySingular(Exception):
@@ -63,7 +77,7 @@ def available_backends() -> tuple[str, ...]:
             out.append("cholmod")
         except ImportError:
             pass
-    out += ["splu", "dense"]
+    out += ["band", "splu", "dense"]
     return tuple(out)
 
 
@@ -88,6 +102,21 @@ def choose_backend(backend: str, n: int) -> str:
     return backend
 
 
+def prefer_band(auto_choice: str, n: int) -> bool:
+    """Whether ``"auto"`` should try the band back-end instead of ``auto_choice`` for ``n``
+    unknowns (taken when the band turns out no wider than :data:`BAND_MAX`).
+
+    Always instead of SuperLU (from :data:`SMALL_SIZE` unknowns on); instead of PARDISO or
+    CHOLMOD below :data:`BAND_OVER_SPARSE_SIZE` unknowns, where their set-up costs more than
+    the band saves. Measured on the frames of ``benchmarks/msa_scaling.py``: 2,280 unknowns
+    (1,025 elements) band 12 ms, PARDISO 14 ms, SuperLU 23 ms; 21,840 unknowns band 131 ms,
+    PARDISO 99 ms; 218,160 unknowns band 1.0 s (0.57 GiB), PARDISO 1.0 s (0.67 GiB).
+    """
+    if auto_choice == "splu":
+        return n >= SMALL_SIZE
+    return auto_choice in ("pardiso", "cholmod") and n < BAND_OVER_SPARSE_SIZE
+
+
 class _Splu:
     def __init__(self, low: sp.csc_matrix):
         a = (low + low.T - sp.diags(low.diagonal())).tocsc()
@@ -103,6 +132,38 @@ class _Splu:
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         return self.lu.solve(b)
+
+
+class _Band:
+    """Cholesky of the lower band (LAPACK ``dpbtrf``); the half-bandwidth is the matrix's own."""
+
+    #: Columns per pass when the band is filled (bounds the index temporaries).
+    COLUMNS = 16_384
+
+    def __init__(self, low: sp.csc_matrix):
+        n = low.shape[0]
+        low.sort_indices()  # the last entry of each column is then its lowest row
+        ptr, rows, vals = low.indptr, low.indices, low.data
+        nonempty = np.diff(ptr) > 0
+        last = rows[ptr[1:][nonempty] - 1] - np.flatnonzero(nonempty)
+        self.bandwidth = int(last.max(initial=0))
+        # LAPACK lower band storage ab[i - j, j] = K[i, j], column-major so that dpbtrf
+        # factorises it in place (a C-ordered array would be copied first)
+        ab = np.zeros((self.bandwidth + 1, n), order="F")
+        flat = ab.reshape(-1, order="F")  # a view: ab[i - j, j] is flat[(b + 1) j + i - j]
+        for c0 in range(0, n, self.COLUMNS):
+            c1 = min(c0 + self.COLUMNS, n)
+            a, b = ptr[c0], ptr[c1]
+            col = np.repeat(np.arange(c0, c1), np.diff(ptr[c0:c1 + 1]))
+            flat[self.bandwidth * col + rows[a:b]] = vals[a:b]
+        try:
+            self.factor = scipy.linalg.cholesky_banded(ab, lower=True, overwrite_ab=True,
+                                                       check_finite=False)
+        except np.linalg.LinAlgError as exc:  # not positive definite
+            raise NumericallySingular(str(exc)) from exc
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        return scipy.linalg.cho_solve_banded((self.factor, True), b, check_finite=False)
 
 
 class _Dense:
@@ -214,7 +275,8 @@ class _Pardiso:
             pass
 
 
-_CLASSES = {"splu": _Splu, "cholmod": _Cholmod, "pardiso": _Pardiso, "dense": _Dense}
+_CLASSES = {"splu": _Splu, "band": _Band, "cholmod": _Cholmod, "pardiso": _Pardiso,
+            "dense": _Dense}
 
 
 def make_factor(backend: str, lower: sp.csc_matrix):

@@ -14,7 +14,7 @@ import scipy.sparse.linalg as spla
 
 from .backends import pardiso_solver
 
-__all__ = ["fill_reducing_order"]
+__all__ = ["fill_reducing_order", "band_order"]
 
 #: Node graphs up to this size keep their natural order.
 ORDER_MIN_NODES = 30
@@ -50,6 +50,8 @@ def fill_reducing_order(n_nodes: int, edges: np.ndarray, node_of: np.ndarray, ba
     n = node_of.size
     if backend == "dense":
         return np.arange(n)
+    if backend == "band":
+        return band_order(n_nodes, edges, node_of)[0]
     used = np.zeros(n_nodes, dtype=bool)
     used[node_of] = True
     edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
@@ -84,3 +86,48 @@ def fill_reducing_order(n_nodes: int, edges: np.ndarray, node_of: np.ndarray, ba
         )
         rank = lu.perm_c
     return np.lexsort((np.arange(n), rank[index[node_of]]))
+
+
+def band_order(n_nodes: int, edges: np.ndarray, node_of: np.ndarray) -> tuple[np.ndarray, int]:
+    """Reverse Cuthill–McKee permutation of the DOFs (on the node graph) and its bandwidth.
+
+    The DOFs of a node stay together, nodes in the order of
+    ``scipy.sparse.csgraph.reverse_cuthill_mckee`` of the node graph.
+
+    Parameters
+    ----------
+    n_nodes, edges, node_of
+        As :func:`fill_reducing_order`.
+
+    Returns
+    -------
+    perm : (n,) int array
+        ``K[perm][:, perm]`` is the banded matrix.
+    half_bandwidth : int
+        Largest ``i - j`` [unknowns] over the couplings of the permuted matrix (a bound from
+        the node graph: whole nodes apart, plus the DOFs within a node).
+    """
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+    n = node_of.size
+    used = np.zeros(n_nodes, dtype=bool)
+    used[node_of] = True
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    edges = edges[used[edges].all(axis=1)]
+    index = np.cumsum(used) - 1
+    m = int(used.sum())
+    a, b = index[edges[:, 0]], index[edges[:, 1]]
+    g = sp.coo_matrix((np.ones(2 * a.size), (np.r_[a, b], np.r_[b, a])), shape=(m, m)).tocsr()
+    rank = np.empty(m, dtype=np.int64)
+    rank[reverse_cuthill_mckee(g, symmetric_mode=True)] = np.arange(m)
+    perm = np.lexsort((np.arange(n), rank[index[node_of]]))
+    # unknowns per node after the reduction, and where each node's block starts in perm
+    counts = np.bincount(rank[index[node_of]], minlength=m)
+    start = np.concatenate([[0], np.cumsum(counts)])
+    if a.size:
+        lo, hi = np.minimum(rank[a], rank[b]), np.maximum(rank[a], rank[b])
+        couple = int((start[hi + 1] - 1 - start[lo]).max())
+    else:
+        couple = 0
+    within = int(counts.max(initial=1)) - 1
+    return perm, max(couple, within)

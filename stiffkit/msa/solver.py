@@ -85,7 +85,7 @@ class Factorization:
     ----------
     K : scipy.sparse matrix, (n, n)
         Reduced stiffness [N/m, N/rad, N·m/rad], symmetric.
-    backend : {"auto", "cholmod", "pardiso", "splu", "dense"}
+    backend : {"auto", "cholmod", "pardiso", "band", "splu", "dense"}
     ordered : bool
         True when ``K`` is already in a fill-reducing order (see :func:`fill_reducing_order`);
         otherwise it is ordered here on the graph of its unknowns.
