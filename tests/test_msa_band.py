@@ -85,13 +85,13 @@ def test_auto_takes_band_for_a_slender_frame(without_sparse_extras):
     assert Analysis(block).backend == "splu"
 
 
-def test_auto_prefers_band_to_sparse_only_when_small(monkeypatch):
-    """With PARDISO importable, auto takes band below BAND_OVER_SPARSE_SIZE unknowns only."""
+def test_auto_prefers_a_narrow_band_to_pardiso(monkeypatch):
+    """With PARDISO importable, auto still takes band for a narrow band (faster and smaller
+    there, see prefer_band); tiny systems stay dense."""
     monkeypatch.setattr(backends, "available_backends",
                         lambda: ("pardiso", "band", "splu", "dense"))
-    assert backends.prefer_band("pardiso", backends.BAND_OVER_SPARSE_SIZE - 1)
-    assert not backends.prefer_band("pardiso", backends.BAND_OVER_SPARSE_SIZE)
-    assert backends.prefer_band("splu", backends.SMALL_SIZE)
+    assert backends.prefer_band("pardiso", backends.SMALL_SIZE)
+    assert not backends.prefer_band("splu", backends.SMALL_SIZE - 1)
     assert not backends.prefer_band("dense", 10)
     s, _ = _frame(20, 2, 3)
     assert Analysis(s).backend == "band"

@@ -13,9 +13,8 @@ Back-ends, fastest first where importable:
 * ``"dense"`` — LAPACK Cholesky of the dense matrix, for robot-sized models.
 
 ``"auto"`` picks dense below :data:`DENSE_SIZE` unknowns, splu below :data:`SMALL_SIZE`,
-else pardiso, else cholmod, else splu — except that a structure whose reverse Cuthill–McKee
-half-bandwidth is at most :data:`BAND_MAX` unknowns goes to band instead of splu, and instead
-of pardiso or cholmod below :data:`BAND_OVER_SPARSE_SIZE` unknowns (:func:`prefer_band`). Each
+else band when the reverse Cuthill–McKee half-bandwidth is at most :data:`BAND_MAX`
+unknowns (:func:`prefer_band`), else pardiso, else cholmod, else splu. Each
 back-end takes the *lower triangle* (CSC, with the diagonal) of a matrix already in a
 fill-reducing order, so none of them reorders.
 """
@@ -47,13 +46,9 @@ SMALL_SIZE = 500
 PARDISO_THREADED_SIZE = 150_000
 #: From this many unknowns on, CHOLMOD factorises supernodally (simplicial below: faster there).
 CHOLMOD_SUPERNODAL_SIZE = 50_000
-#: ``"auto"`` takes the band back-end (when neither PARDISO nor CHOLMOD is installed) up to this
-#: half-bandwidth [unknowns]: its ``n b²`` flops then stay below 1e5 per unknown. Measured on the
-#: 100,000-element frame of ``benchmarks/msa_scaling.py`` (b = 131): band 1.0 s and 0.4 GiB,
-#: SuperLU 2.4 s and 0.7 GiB.
+#: ``"auto"`` takes the band back-end up to this half-bandwidth [unknowns]: its ``n b²`` flops
+#: then stay below 1e5 per unknown (see :func:`prefer_band` for measurements).
 BAND_MAX = 300
-#: Below this many unknowns ``"auto"`` prefers a narrow band to PARDISO and CHOLMOD.
-BAND_OVER_SPARSE_SIZE = 10_000
 
 
 class NumericallySingular(Exception):
@@ -104,17 +99,15 @@ def choose_backend(backend: str, n: int) -> str:
 
 def prefer_band(auto_choice: str, n: int) -> bool:
     """Whether ``"auto"`` should try the band back-end instead of ``auto_choice`` for ``n``
-    unknowns (taken when the band turns out no wider than :data:`BAND_MAX`).
+    unknowns (taken when the band turns out no wider than :data:`BAND_MAX`): instead of the
+    sparse back-ends (SuperLU, PARDISO, CHOLMOD) from :data:`SMALL_SIZE` unknowns on.
 
-    Always instead of SuperLU (from :data:`SMALL_SIZE` unknowns on); instead of PARDISO or
-    CHOLMOD below :data:`BAND_OVER_SPARSE_SIZE` unknowns, where their set-up costs more than
-    the band saves. Measured on the frames of ``benchmarks/msa_scaling.py``: 2,280 unknowns
-    (1,025 elements) band 12 ms, PARDISO 14 ms, SuperLU 23 ms; 21,840 unknowns band 131 ms,
-    PARDISO 99 ms; 218,160 unknowns band 1.0 s (0.57 GiB), PARDISO 1.0 s (0.67 GiB).
+    Measured side by side on the frames of ``benchmarks/msa_scaling.py`` (half-bandwidth
+    about 130): 1,025 elements band 11 ms, PARDISO 14 ms, SuperLU 22 ms; 9,990 elements
+    band 0.11 s, PARDISO 0.11 s; 99,970 elements band 0.88 s and 581 MiB, PARDISO 0.98 s and
+    683 MiB, SuperLU 2.0 s and 732 MiB.
     """
-    if auto_choice == "splu":
-        return n >= SMALL_SIZE
-    return auto_choice in ("pardiso", "cholmod") and n < BAND_OVER_SPARSE_SIZE
+    return auto_choice in ("splu", "pardiso", "cholmod") and n >= SMALL_SIZE
 
 
 class _Splu:
