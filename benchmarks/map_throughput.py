@@ -8,7 +8,8 @@ Measures, on example-robot-data's UR5 with its bundled spec:
 2. 1,000,000 ``joints`` samples on one core streamed to disk (target: < 10 s), and the peak
    resident memory of streamed runs of 1e5 and 1e6 samples (each in a fresh process: memory
    flat in N);
-3. two Dask workers against one on 1,000,000 samples (target: >= 1.7x).
+3. two Dask workers against one on 1,000,000 samples streamed to disk, default chunking
+   (target: >= 1.7x).
 
 ``--quick`` divides the sizes by 10. Timings are the best of ``--repeat`` runs (the machine may
 be shared). Prints one table; ``--json`` prints the numbers as JSON.
@@ -19,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -121,7 +123,15 @@ def streamed(n_small: int, n_large: int, suffix: str) -> dict:
                                  capture_output=True, text=True)
             out[n] = json.loads(run.stdout.strip().splitlines()[-1])
             out[n]["file_mib"] = _size(Path(path)) / 2**20
+            _remove(Path(path))
     return out
+
+
+def _remove(p: Path) -> None:
+    if p.is_dir():
+        shutil.rmtree(p)
+    elif p.exists():
+        p.unlink()
 
 
 def _size(p: Path) -> int:
@@ -130,8 +140,10 @@ def _size(p: Path) -> int:
     return sum(f.stat().st_size for f in p.rglob("*") if f.is_file())
 
 
-def dask_speedup(n: int, suffix: str) -> dict:
-    """The same streamed map on a LocalCluster of one and of two single-threaded workers."""
+def dask_speedup(n: int, suffix: str, repeat: int) -> dict:
+    """The same streamed map on a LocalCluster of one and of two single-threaded workers,
+    with the default chunking; the best of ``repeat`` runs each, after a streamed warm-up
+    (imports, robot rebuild, the first chunk's memory) outside the timing."""
     import distributed
 
     robot = stiffkit.load_robot("ur5")
@@ -140,15 +152,18 @@ def dask_speedup(n: int, suffix: str) -> dict:
         for k in (1, 2):
             with local_cluster(k) as cluster:
                 with distributed.Client(cluster) as client:
-                    path = Path(tmp) / f"dask{k}{suffix}"
-                    # warm the workers (imports, robot rebuild) outside the timing
-                    stiffness_map(robot, SobolSampler(256, seed=9), scheduler=client,
-                                  progress=False, chunk_size=128).close()
-                    t = time.perf_counter()
-                    stiffness_map(robot, SobolSampler(n, seed=3), scheduler=client,
-                                  progress=False, out=path, resume=False,
-                                  chunk_size=10_000).close()
-                    out[f"workers{k}_s"] = time.perf_counter() - t
+                    stiffness_map(robot, SobolSampler(50_000, seed=9), scheduler=client,
+                                  progress=False, out=Path(tmp) / f"warm{k}{suffix}",
+                                  resume=False).close()
+                    best = np.inf
+                    for r in range(repeat):
+                        path = Path(tmp) / f"dask{k}-{r}{suffix}"
+                        t = time.perf_counter()
+                        stiffness_map(robot, SobolSampler(n, seed=3), scheduler=client,
+                                      progress=False, out=path, resume=False).close()
+                        best = min(best, time.perf_counter() - t)
+                        _remove(path)  # before the kernel writes it back (its flush is CPU)
+                    out[f"workers{k}_s"] = best
     out["speedup"] = out["workers1_s"] / out["workers2_s"]
     return out
 
@@ -169,7 +184,7 @@ def main(argv=None) -> int:
         "cpu_count": os.cpu_count(),
         "throughput": throughput(100_000 // scale, args.repeat),
         "streamed": streamed(100_000 // scale, 1_000_000 // scale, args.suffix),
-        "dask": dask_speedup(1_000_000 // scale, args.suffix),
+        "dask": dask_speedup(1_000_000 // scale, args.suffix, args.repeat),
     }
     if args.json:
         print(json.dumps(results, indent=1))
@@ -192,7 +207,8 @@ def main(argv=None) -> int:
         r = s[n]
         print(f"  {n:>9} samples  {r['seconds']:6.2f} s  peak RSS {r['peak_rss_mib']:6.0f} MiB  "
               f"file {r['file_mib']:6.0f} MiB")
-    print(f"Dask LocalCluster, {d['n']} samples: 1 worker {d['workers1_s']:.2f} s, 2 workers "
+    print(f"Dask LocalCluster, {d['n']} samples streamed (best of {args.repeat}): 1 worker "
+          f"{d['workers1_s']:.2f} s, 2 workers "
           f"{d['workers2_s']:.2f} s, speedup {d['speedup']:.2f}x (target >= 1.7x)")
     return 0
 

@@ -37,6 +37,9 @@ __all__ = ["stiffness_map", "DEFAULT_CHUNK_SIZE", "GRAVITY"]
 DEFAULT_CHUNK_SIZE = 10_000
 #: Smallest automatic chunk [samples].
 MIN_CHUNK_SIZE = 256
+#: Largest automatic chunk on a Dask cluster [samples]: each task costs the client and the
+#: scheduler about 5 ms of CPU (measured with a LocalCluster here), so tasks are made bigger.
+DASK_CHUNK_SIZE = 50_000
 #: Gravity for ``payload`` [m/s²], world axes (as :func:`stiffkit.indices.payload_deflection`).
 GRAVITY = (0.0, 0.0, -9.81)
 
@@ -82,11 +85,12 @@ def _parallelism(workers: int, scheduler) -> int:
         return 8  # a remote scheduler: assume a few workers
 
 
-def _chunk_size(n: int, chunk_size, parallel: int, recorded) -> int:
+def _chunk_size(n: int, chunk_size, parallel: int, recorded, dask: bool = False) -> int:
     if chunk_size is None:
         if recorded is not None:
             return int(recorded)
-        return min(DEFAULT_CHUNK_SIZE, max(MIN_CHUNK_SIZE, math.ceil(n / (4 * parallel))))
+        largest = DASK_CHUNK_SIZE if dask else DEFAULT_CHUNK_SIZE
+        return min(largest, max(MIN_CHUNK_SIZE, math.ceil(n / (4 * parallel))))
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer)) \
             or chunk_size <= 0:
         raise InputError(f"chunk_size must be a positive integer, got {chunk_size!r}")
@@ -203,7 +207,8 @@ def stiffness_map(
         address (``"tcp://host:8786"``; workers need stiffkit installed and, with ``out``, the
         folder of ``out`` on a shared filesystem), or pass a ``distributed.Client``.
     chunk_size : int, optional
-        Samples per chunk (default: at most 10,000, and at least four chunks per worker).
+        Samples per chunk (default: at most 10,000, or 50,000 on a Dask cluster, and at least
+        four chunks per worker).
     progress : bool
         Show a progress bar (tqdm if installed) on runs longer than half a second.
     out : str or path-like, optional
@@ -270,7 +275,8 @@ def stiffness_map(
         old = store.request() if resume else None
         if old is not None and old.get("map_sha256") == attrs["map_sha256"]:
             recorded = old.get("chunk_size")
-    size = _chunk_size(n, chunk_size, _parallelism(workers, scheduler), recorded)
+    size = _chunk_size(n, chunk_size, _parallelism(workers, scheduler), recorded,
+                       dask=scheduler is not None)
     chunks = [(i, a, min(a + size, n)) for i, a in enumerate(range(0, n, size))]
     layout = (schema, _dim_sizes(robot), attrs, n, size)
     done: set[int] = set()

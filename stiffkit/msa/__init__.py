@@ -8,7 +8,9 @@ eqs. 29–33). Units are SI (m, rad, N, N·m, Pa); every node has six DOFs
   :class:`Joint` (weld, revolute, prismatic, spherical between coincident nodes; rigid
   directions are exact constraints, not penalty springs), :class:`Support`.
 * :class:`LoadCase` — :class:`NodalLoad` wrenches [N, N·m] and :class:`UniformLoad` [N/m].
-* :class:`Analysis` — assembles (vectorised), eliminates constraints exactly, factorises once;
+* :class:`Analysis` — assembles (vectorised, chunk by chunk), eliminates constraints exactly,
+  factorises once (LAPACK's banded Cholesky for slender structures, a sparse Cholesky or
+  SuperLU for compact ones; see :mod:`stiffkit.msa.backends`);
   ``solve`` / ``solve_many`` give :class:`StaticResult`; ``node_compliance(node)`` gives the
   6×6 compliance at a node. A mechanism raises :class:`~stiffkit.errors.SingularStructure`
   naming the free DOFs.
