@@ -111,6 +111,8 @@ def assemble_reduced(
     red = plain[element_dofs(structure.elements.connectivity)]
     clean = (red >= 0).all(axis=1)
     rr, cc, vv = [], [], []
+    if k_elements is None and structure.n_elements <= ASSEMBLY_CHUNK:
+        k_elements = element_matrices(structure)  # one pass for a small structure
     # the elements off supports and joint clusters, a chunk at a time (the element matrices of
     # a chunk and their 78 entries on and above the diagonal, then only the triplets are kept)
     index = np.flatnonzero(clean)

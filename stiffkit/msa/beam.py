@@ -218,10 +218,10 @@ def consistent_uniform_loads(length, w_local):
 def to_local(rotation, v_global):
     """Rotate (n, 12) global end vectors to local axes (three-vector blocks, ``R v``)."""
     v = np.asarray(v_global, float).reshape(-1, 4, 3)
-    return np.einsum("nij,nbj->nbi", rotation, v).reshape(-1, 12)
+    return np.matmul(v, np.swapaxes(rotation, 1, 2)).reshape(-1, 12)  # (R v)ᵀ = vᵀ Rᵀ
 
 
 def to_global(rotation, v_local):
     """Rotate (n, 12) local end vectors to global axes (three-vector blocks, ``Rᵀ v``)."""
     v = np.asarray(v_local, float).reshape(-1, 4, 3)
-    return np.einsum("nji,nbj->nbi", rotation, v).reshape(-1, 12)
+    return np.matmul(v, rotation).reshape(-1, 12)  # (Rᵀ v)ᵀ = vᵀ R

@@ -78,6 +78,18 @@ def check_regular(solve, apply, n: int, rng_seed: int = 20160101) -> None:
         )
 
 
+def _inf_norm_from_lower(low: sp.csc_matrix) -> float:
+    """``‖K‖∞`` (largest absolute row sum) of ``K = L + Lᵀ − diag`` from its lower triangle
+    ``L`` (CSC): row sums of ``|L|`` plus its column sums, the diagonal counted once."""
+    n = low.shape[0]
+    a = np.abs(low.data)
+    cols = np.repeat(np.arange(n), np.diff(low.indptr))
+    rows = np.bincount(low.indices, weights=a, minlength=n)
+    colsum = np.bincount(cols, weights=a, minlength=n)
+    diag = np.bincount(cols, weights=np.where(low.indices == cols, a, 0.0), minlength=n)
+    return float(np.max(rows + colsum - diag, initial=0.0))
+
+
 class Factorization:
     r"""A checked factorisation of a symmetric positive definite stiffness matrix.
 
@@ -107,7 +119,7 @@ class Factorization:
         ordered: bool = False,
         lower: bool = False,
     ):
-        K = sp.csc_matrix(K)
+        K = K if isinstance(K, sp.csc_matrix) else sp.csc_matrix(K)
         n = K.shape[0]
         self.n = n
         self.backend = choose_backend(backend, n)
@@ -124,15 +136,14 @@ class Factorization:
             K = full[self.perm][:, self.perm]
             lower = False
         self.lower = sp.tril(K, format="csc") if not lower else K
-        absolute = abs(self.lower)
-        row = np.asarray(absolute.sum(axis=1)).ravel() + np.asarray(absolute.sum(axis=0)).ravel()
-        self.norm = float(np.max(row - np.abs(self.lower.diagonal()), initial=0.0))  # ‖K‖∞
+        self.norm = _inf_norm_from_lower(self.lower)  # ‖K‖∞
+        self._diag = self.lower.diagonal()
         self._impl = make_factor(self.backend, self.lower)
         check_regular(self._solve_unit_diagonal, self._apply_unit_diagonal, n)
 
     def matvec(self, x: np.ndarray) -> np.ndarray:
         """``K x`` (in the factorisation order) from the stored lower triangle."""
-        d = self.lower.diagonal()
+        d = self._diag
         dx = d * x if x.ndim == 1 else d[:, None] * x
         return self.lower @ x + self.lower.T @ x - dx
 
