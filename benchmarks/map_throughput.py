@@ -72,7 +72,7 @@ def throughput(n: int, repeat: int) -> dict:
         out[f"{method}_us"] = 1e6 * t / n
         out[f"{method}_ratio"] = t_bare / t
     # where the time goes (joints): the Jacobian loop + stacking, C, the indices
-    model, data = robot.model, robot.model.createData()
+    model = robot.model
     fid = robot.frame_id(robot.tip_frame)
     c = joint_compliances(robot)
     m = min(n, 10_000)

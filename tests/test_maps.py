@@ -42,6 +42,7 @@ from stiffkit.maps.compute import MapKernel, compute_block  # noqa: E402
 from stiffkit.maps.parts import PartStore  # noqa: E402
 from stiffkit.maps.recipe import RobotRecipe  # noqa: E402
 
+
 #: Map entries against single calls: bit for bit. The map repeats, on the stacked samples, the
 #: arithmetic of the single call (Pinocchio's computeJointJacobians, then getFrameJacobian's
 #: shift and the SE3 products in the same order; see stiffkit.maps.compute), so any difference

@@ -10,8 +10,7 @@ import pytest
 import scipy.sparse as sp
 
 from stiffkit.errors import SingularStructure
-from stiffkit.msa import Analysis, FrameElements, LoadCase, NodalLoad, Structure, Support
-from stiffkit.msa import backends
+from stiffkit.msa import Analysis, FrameElements, LoadCase, NodalLoad, Structure, Support, backends
 from stiffkit.msa.assembly import assemble_reduced
 from stiffkit.msa.constraints import build_dof_map
 from stiffkit.msa.ordering import band_order

@@ -31,10 +31,10 @@ Pinocchio calls (:func:`_gather_loop`), equal by construction.
 from __future__ import annotations
 
 import io
-from dataclasses import dataclass
-from typing import NamedTuple
 from collections import deque
+from dataclasses import dataclass
 from itertools import repeat
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -169,9 +169,10 @@ def _plan(robot: Robot, fid: int, joint_ids: tuple[int, ...]) -> _Plan:
 def _gather(plan: _Plan, q: np.ndarray, out: _Gathered) -> None:
     """Frame Jacobians, frame positions and joint placements of the samples ``q`` (m, nq).
 
-    Writes into ``out`` (a :class:`_Gathered` of arrays for these samples): ``J`` (m, 6, nv) at the frame's origin with world axes
-    (``LOCAL_WORLD_ALIGNED``), the frame position (m, 3) [m] and, for ``joint_ids``, the joint
-    rotations and origins [m] in the world frame, component-major (samples last).
+    Writes into ``out`` (a :class:`_Gathered` of arrays for these samples): ``J`` (m, 6, nv)
+    at the frame's origin with world axes (``LOCAL_WORLD_ALIGNED``), the frame position
+    (m, 3) [m] and, for the plan's joints, their rotations and origins [m] in the world frame,
+    component-major (samples last).
 
     Per sample, Pinocchio's ``computeJointJacobians`` (forward kinematics and the world-frame
     Jacobian ``data.J``, faster than ``computeFrameJacobian``) runs in a C-level ``map``, and
@@ -192,7 +193,8 @@ def _gather(plan: _Plan, q: np.ndarray, out: _Gathered) -> None:
     buffer = io.BytesIO()
     write = buffer.write
     calls = map(pin.computeJointJacobians, repeat(model, m), repeat(data, m), q)
-    deque(zip(calls, map(write, repeat(jview, m)), map(write, repeat(wview, m))), maxlen=0)
+    deque(zip(calls, map(write, repeat(jview, m)), map(write, repeat(wview, m)), strict=True),
+          maxlen=0)
     record = np.frombuffer(buffer.getbuffer(), dtype=float).reshape(m, -1)
     # component-major copy: every step below is a contiguous vector operation
     rows = np.ascontiguousarray(record.T)

@@ -15,10 +15,10 @@ import scipy.sparse as sp
 
 from ..errors import InputError
 from .assembly import assemble_reduced, element_dofs, symmetric_from_lower
+from .backends import BAND_MAX, prefer_band
 from .beam import local_end_forces, to_global, to_local
 from .constraints import build_dof_map
 from .loads import LoadCase, load_vector
-from .backends import BAND_MAX, prefer_band
 from .ordering import band_order, fill_reducing_order
 from .results import StaticResult
 from .singular import diagnose
