@@ -73,7 +73,7 @@ def test_auto_takes_band_for_a_slender_frame(without_sparse_extras):
     displacements; a compact block of frames (wide band) stays with SuperLU."""
     s, case = _frame(20, 2, 3)
     auto = Analysis(s)
-    assert auto.backend == "band" and auto.n_unknowns >= backends.SMALL_SIZE
+    assert auto.backend == "band" and auto.n_unknowns >= backends.DENSE_SIZE
     ref = Analysis(s, backend="splu").solve(case).displacements
     np.testing.assert_allclose(auto.solve(case).displacements, ref, rtol=1e-9,
                                atol=1e-9 * np.abs(ref).max())
@@ -90,7 +90,8 @@ def test_auto_prefers_a_narrow_band_to_pardiso(monkeypatch):
     monkeypatch.setattr(backends, "available_backends",
                         lambda: ("pardiso", "band", "splu", "dense"))
     assert backends.prefer_band("pardiso", backends.SMALL_SIZE)
-    assert not backends.prefer_band("splu", backends.SMALL_SIZE - 1)
+    assert backends.prefer_band("splu", backends.DENSE_SIZE)
+    assert not backends.prefer_band("splu", backends.DENSE_SIZE - 1)
     assert not backends.prefer_band("dense", 10)
     s, _ = _frame(20, 2, 3)
     assert Analysis(s).backend == "band"
