@@ -71,16 +71,14 @@ class Analysis:
         if dofmap.n_reduced:
             self.backend = choose_backend(backend, dofmap.n_reduced)
             perm = None
+            edges, node_of = self._node_edges(), dofmap.master // 6
             if backend == "auto" and prefer_band(self.backend, dofmap.n_reduced):
                 # a slender structure goes to the band solver when its band is narrow
-                band_perm, half_bandwidth = band_order(
-                    structure.n_nodes, self._node_edges(), dofmap.master // 6)
+                band_perm, half_bandwidth = band_order(structure.n_nodes, edges, node_of)
                 if half_bandwidth <= BAND_MAX:
                     self.backend, perm = "band", band_perm
             if perm is None:
-                perm = fill_reducing_order(
-                    structure.n_nodes, self._node_edges(), dofmap.master // 6, self.backend
-                )
+                perm = fill_reducing_order(structure.n_nodes, edges, node_of, self.backend)
             if np.any(perm != np.arange(perm.size)):
                 dofmap = dofmap.permuted(perm)  # assemble directly in the factorisation order
         self.dofmap = dofmap

@@ -52,16 +52,10 @@ def fill_reducing_order(n_nodes: int, edges: np.ndarray, node_of: np.ndarray, ba
         return np.arange(n)
     if backend == "band":
         return band_order(n_nodes, edges, node_of)[0]
-    used = np.zeros(n_nodes, dtype=bool)
-    used[node_of] = True
-    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
-    edges = edges[used[edges].all(axis=1)]
-    index = np.cumsum(used) - 1
-    m = int(used.sum())
+    g, index, _, _ = _node_graph(n_nodes, edges, node_of)
+    m = g.shape[0]
     if m <= ORDER_MIN_NODES:  # nothing to gain
         return np.arange(n)
-    a, b = index[edges[:, 0]], index[edges[:, 1]]
-    g = sp.coo_matrix((np.ones(2 * a.size), (np.r_[a, b], np.r_[b, a])), shape=(m, m)).tocsr()
     g.data[:] = -1.0
     degree = -np.asarray(g.sum(axis=1)).ravel()
     g = (g + sp.diags(degree + 1.0)).tocsc()  # SPD (diagonally dominant) with g's pattern
@@ -88,6 +82,23 @@ def fill_reducing_order(n_nodes: int, edges: np.ndarray, node_of: np.ndarray, ba
     return np.lexsort((np.arange(n), rank[index[node_of]]))
 
 
+def _node_graph(n_nodes: int, edges: np.ndarray, node_of: np.ndarray):
+    """The graph of the nodes that carry unknowns, as a symmetric CSR adjacency (``m × m``).
+
+    Returns ``(g, index, a, b)``: ``index`` maps a node to its row of ``g`` (valid for the
+    nodes in ``node_of``), ``a, b`` are the edge ends between such nodes, in rows of ``g``.
+    """
+    used = np.zeros(n_nodes, dtype=bool)
+    used[node_of] = True
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    edges = edges[used[edges].all(axis=1)]
+    index = np.cumsum(used) - 1
+    m = int(used.sum())
+    a, b = index[edges[:, 0]], index[edges[:, 1]]
+    g = sp.coo_matrix((np.ones(2 * a.size), (np.r_[a, b], np.r_[b, a])), shape=(m, m)).tocsr()
+    return g, index, a, b
+
+
 def band_order(n_nodes: int, edges: np.ndarray, node_of: np.ndarray) -> tuple[np.ndarray, int]:
     """Reverse Cuthill–McKee permutation of the DOFs (on the node graph) and its bandwidth.
 
@@ -110,14 +121,8 @@ def band_order(n_nodes: int, edges: np.ndarray, node_of: np.ndarray) -> tuple[np
     from scipy.sparse.csgraph import reverse_cuthill_mckee
 
     n = node_of.size
-    used = np.zeros(n_nodes, dtype=bool)
-    used[node_of] = True
-    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
-    edges = edges[used[edges].all(axis=1)]
-    index = np.cumsum(used) - 1
-    m = int(used.sum())
-    a, b = index[edges[:, 0]], index[edges[:, 1]]
-    g = sp.coo_matrix((np.ones(2 * a.size), (np.r_[a, b], np.r_[b, a])), shape=(m, m)).tocsr()
+    g, index, a, b = _node_graph(n_nodes, edges, node_of)
+    m = g.shape[0]
     rank = np.empty(m, dtype=np.int64)
     rank[reverse_cuthill_mckee(g, symmetric_mode=True)] = np.arange(m)
     perm = np.lexsort((np.arange(n), rank[index[node_of]]))
