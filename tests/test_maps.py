@@ -298,6 +298,14 @@ def test_streamed_zarr_equals_memory(ur5, tmp_path, monkeypatch, raw):
     checked here on the files: one chunk of 300 compliances is 300 x 36 x 8 bytes)."""
     from stiffkit.maps import files
 
+    written = []
+    write_raw = files._write_raw_chunk
+
+    def counted(array_dir, index, chunk_shape, values):
+        written.append((array_dir.name, index))
+        write_raw(array_dir, index, chunk_shape, values)
+
+    monkeypatch.setattr(files, "_write_raw_chunk", counted)
     if not raw:
         monkeypatch.setattr(files, "_raw_chunk_layout", lambda array_dir: None)
     sampler, kw = SobolSampler(700, seed=4), dict(chunk_size=300, progress=False, payload=2.0)
@@ -309,6 +317,9 @@ def test_streamed_zarr_equals_memory(ur5, tmp_path, monkeypatch, raw):
     chunk = out / "compliance" / "c" / "1" / "0" / "0"
     assert chunk.stat().st_size == 300 * 36 * 8
     assert not list(out.rglob(".*.tmp"))
+    # the direct path wrote every chunk of every variable (three, the last one partial), or none
+    expected = {(name, i) for name in reference.data_vars for i in range(3)} if raw else set()
+    assert set(written) == expected
 
 
 @pytest.mark.parametrize("suffix,workers", [(".nc", 1), (".zarr", 1), (".nc", 2)])

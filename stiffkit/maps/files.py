@@ -111,9 +111,9 @@ def create_zarr_store(path: Path, schema, dims, attrs, n: int, chunk_rows: int) 
 _OPEN_STORES: dict[tuple[str, str], dict] = {}
 
 
-def _raw_chunk_layout(array_dir: Path) -> tuple[int, tuple[int, ...]] | None:
-    """``(chunk_rows, chunk_shape)`` when an array's chunks are plain files we may write
-    ourselves, else None.
+def _raw_chunk_layout(array_dir: Path) -> tuple[int, tuple[int, ...], int] | None:
+    """``(chunk_rows, chunk_shape, rows)`` when an array's chunks are plain files we may write
+    ourselves, else None (``rows``: the array's length along samples).
 
     That is the Zarr v3 layout :func:`create_zarr_store` makes: a regular chunk grid split
     along samples only, the default ``/`` chunk key encoding, float64 and the single ``bytes``
@@ -139,7 +139,7 @@ def _raw_chunk_layout(array_dir: Path) -> tuple[int, tuple[int, ...]] | None:
         and meta.get("codecs") == [{"name": "bytes", "configuration": {"endian": "little"}}]
         and not meta.get("storage_transformers") and meta.get("fill_value") == "NaN"
     )
-    return (int(chunks[0]), chunks) if plain else None
+    return (int(chunks[0]), chunks, int(shape[0])) if plain else None
 
 
 def _write_raw_chunk(array_dir: Path, index: int, chunk_shape: tuple[int, ...],
@@ -183,21 +183,17 @@ def write_zarr_region(path: Path, start: int, arrays: dict[str, np.ndarray],
     zarr_arrays = None
     for name, values in arrays.items():
         layout = opened.get(name)
-        if layout is not None and start % layout[0] == 0 and (
-                rows == layout[0] or (rows < layout[0] and _is_last_chunk(path, name, stop))):
-            _write_raw_chunk(Path(path) / name, start // layout[0], layout[1], values)
-            continue
+        if layout is not None:
+            chunk_rows, chunk_shape, length = layout
+            # exactly one chunk: a whole one, or the last one (padded)
+            if start % chunk_rows == 0 and (rows == chunk_rows or
+                                            (rows < chunk_rows and stop == length)):
+                _write_raw_chunk(Path(path) / name, start // chunk_rows, chunk_shape, values)
+                continue
         if zarr_arrays is None:
             zarr_arrays = _zarr().open_group(str(path), mode="r+")
         zarr_arrays[name][start:stop] = values
 
-
-def _is_last_chunk(path: Path, name: str, stop: int) -> bool:
-    """True when rows ``.. stop`` end the array ``name`` (its last, partial chunk)."""
-    import json
-
-    meta = json.loads((Path(path) / name / "zarr.json").read_text(encoding="utf-8"))
-    return stop == int(meta["shape"][0])
 
 
 def finish_zarr_store(path: Path) -> None:
