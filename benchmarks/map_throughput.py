@@ -80,12 +80,9 @@ def throughput(n: int, repeat: int) -> dict:
     plan = _plan(robot, fid, ())
 
     def gather():  # in the kernel's sub-blocks, as compute_block runs it
-        g = _Gathered(np.empty((m, 6, model.nv)), np.empty((m, 3)), np.empty((0, 3, 3, m)),
-                      np.empty((0, 3, m)))
+        g = _Gathered.empty(m, model.nv, 0)
         for a in range(0, m, _SUB_BLOCK):
-            b = min(a + _SUB_BLOCK, m)
-            _gather(plan, qs[a:b], _Gathered(g.J[a:b], g.pos[a:b], g.rot[..., a:b],
-                                             g.tra[..., a:b]))
+            _gather(plan, qs[a:a + _SUB_BLOCK], g.rows(a, a + _SUB_BLOCK))
         return g
 
     out["gather_us"] = 1e6 * _best(gather, repeat) / m

@@ -134,6 +134,16 @@ class _Gathered(NamedTuple):
     rot: np.ndarray  # (k, 3, 3, m) rotations of the requested joints (component-major)
     tra: np.ndarray  # (k, 3, m) origins of the requested joints [m] (component-major)
 
+    @classmethod
+    def empty(cls, m: int, nv: int, k: int) -> _Gathered:
+        """Arrays for ``m`` samples, ``nv`` velocities and ``k`` requested joints."""
+        return cls(np.empty((m, 6, nv)), np.empty((m, 3)), np.empty((k, 3, 3, m)),
+                   np.empty((k, 3, m)))
+
+    def rows(self, a: int, b: int) -> _Gathered:
+        """Views of samples ``a .. b-1``."""
+        return _Gathered(self.J[a:b], self.pos[a:b], self.rot[..., a:b], self.tra[..., a:b])
+
 
 @dataclass(frozen=True, eq=False)
 class _Plan:
@@ -301,12 +311,11 @@ def compute_block(robot: Robot, q: np.ndarray, kernel: MapKernel) -> dict[str, n
     plan = _plan(robot, fid, joint_ids)
     # the Pinocchio loop and C in sub-blocks (their buffers stay in the CPU cache), the rest
     # on the whole block (fewer NumPy calls)
-    g = _Gathered(np.empty((n, 6, robot.nv)), np.empty((n, 3)),
-                  np.empty((len(joint_ids), 3, 3, n)), np.empty((len(joint_ids), 3, n)))
+    g = _Gathered.empty(n, robot.nv, len(joint_ids))
     C = np.empty((n, 6, 6))
     for a in range(0, n, _SUB_BLOCK):
         b = min(a + _SUB_BLOCK, n)
-        _gather(plan, q[a:b], _Gathered(g.J[a:b], g.pos[a:b], g.rot[..., a:b], g.tra[..., a:b]))
+        _gather(plan, q[a:b], g.rows(a, b))
         C[a:b] = joint_cartesian_compliance(g.J[a:b], c)
     if elements:
         C = _add_elements(C, elements, joint_ids, g)
