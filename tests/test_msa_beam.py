@@ -12,7 +12,14 @@ from stiffkit.msa import (
     Support,
     UniformLoad,
 )
-from stiffkit.msa.beam import consistent_uniform_loads, local_end_forces, local_stiffness
+from stiffkit.msa.beam import (
+    consistent_uniform_loads,
+    element_axes,
+    global_stiffness,
+    local_end_forces,
+    local_stiffness,
+    rotate_to_global,
+)
 
 E, G = 2.0e11, 7.7e10  # steel [Pa]
 A, IY, IZ, J = 3.0e-4, 2.0e-8, 5.0e-8, 4.0e-8  # deliberately unequal [m², m⁴]
@@ -140,6 +147,25 @@ def test_local_stiffness_symmetric_and_rigid_body_free():
             modes.append(t)
         f = k[e] @ np.array(modes).T
         np.testing.assert_allclose(f, 0.0, atol=1e-9 * np.abs(k[e]).max())
+
+
+def test_closed_form_global_stiffness_equals_rotated_local_matrix():
+    """The closed-form global matrices (outer products of the local axes) equal the explicit
+    12×12 congruence TᵀK_lT of the local matrix (a second method, built independently: batched
+    matmuls of the block-diagonal T), for random orientations, sections and lengths; a subset
+    of entries is that subset of the full matrices."""
+    rng = np.random.default_rng(11)
+    n = 40
+    x_a, x_b = rng.standard_normal((n, 3)), rng.standard_normal((n, 3))
+    length, rotation, _ = element_axes(x_a, x_b, rng.standard_normal((n, 3)))
+    props = [rng.uniform(1e10, 2e11, n), rng.uniform(1e10, 8e10, n), rng.uniform(1e-5, 1e-3, n),
+             rng.uniform(1e-9, 1e-7, n), rng.uniform(1e-9, 1e-7, n), rng.uniform(1e-9, 1e-7, n)]
+    expected = rotate_to_global(local_stiffness(length, *props), rotation).reshape(n, 144)
+    got = global_stiffness(length, *props, rotation)
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
+    entries = np.array([0, 5, 17, 77, 143, 66])
+    np.testing.assert_array_equal(global_stiffness(length, *props, rotation, entries),
+                                  got[:, entries])  # fmt: skip
 
 
 def test_consistent_loads_total_the_line_load():

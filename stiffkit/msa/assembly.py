@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .beam import local_stiffness, rotate_to_global
+from .beam import global_stiffness
 from .constraints import DofMap
 from .joints import joint_spring_matrices
 
@@ -26,13 +26,15 @@ def element_dofs(pairs: np.ndarray) -> np.ndarray:
     return (6 * pairs[:, :, None] + np.arange(6)).reshape(-1, 12)
 
 
-def element_matrices(structure, subset=slice(None)) -> np.ndarray:
+def element_matrices(structure, subset=slice(None), entries=None) -> np.ndarray:
     """Global 12×12 stiffness of the frame elements ``subset`` (all by default)
-    [N/m, N/rad, N·m/rad], ``(n, 12, 12)``."""
+    [N/m, N/rad, N·m/rad], ``(n, 12, 12)``; with ``entries`` (flat indices ``12 i + j``)
+    only those, ``(n, m)``."""
     el = structure.elements
-    k = local_stiffness(structure.lengths[subset], el.E[subset], el.G[subset], el.A[subset],
-                        el.Iy[subset], el.Iz[subset], el.J[subset])
-    return rotate_to_global(k, structure.rotations[subset])
+    k = global_stiffness(structure.lengths[subset], el.E[subset], el.G[subset], el.A[subset],
+                         el.Iy[subset], el.Iz[subset], el.J[subset], structure.rotations[subset],
+                         entries)
+    return k if entries is not None else k.reshape(-1, 12, 12)
 
 
 #: Elements per pass of :func:`assemble_reduced` (bounds its temporaries: about 25 MB).
@@ -111,16 +113,15 @@ def assemble_reduced(
     red = plain[element_dofs(structure.elements.connectivity)]
     clean = (red >= 0).all(axis=1)
     rr, cc, vv = [], [], []
-    if k_elements is None and structure.n_elements <= ASSEMBLY_CHUNK:
-        k_elements = element_matrices(structure)  # one pass for a small structure
-    # the elements off supports and joint clusters, a chunk at a time (the element matrices of
-    # a chunk and their 78 entries on and above the diagonal, then only the triplets are kept)
+    # the elements off supports and joint clusters, a chunk at a time (the 78 entries on and
+    # above the diagonal of a chunk's element matrices, then only the triplets are kept)
     index = np.flatnonzero(clean)
     for a in range(0, index.size, ASSEMBLY_CHUNK):
         part = index[a:a + ASSEMBLY_CHUNK]
-        k = element_matrices(structure, part) if k_elements is None else k_elements[part]
-        upper = np.take(k.reshape(-1, 144), _FLAT_UPPER, axis=1)  # np.take: 3x faster
-        del k
+        if k_elements is None:
+            upper = element_matrices(structure, part, _FLAT_UPPER)
+        else:
+            upper = np.take(k_elements[part].reshape(-1, 144), _FLAT_UPPER, axis=1)
         rc = red[part]
         ri, rj = np.take(rc, _IU, axis=1), np.take(rc, _JU, axis=1)
         rr.append(np.maximum(ri, rj).reshape(-1))
