@@ -108,3 +108,59 @@ def test_band_refuses_a_mechanism():
     floating = Structure(s.nodes, el, supports=[Support(0)])
     with pytest.raises(SingularStructure):
         Analysis(floating, backend="band")
+
+
+def _band_to_dense_lower(ab: np.ndarray) -> np.ndarray:
+    """Dense lower triangle of LAPACK lower band storage, ``K[i, j] = ab[i - j, j]``."""
+    width, n = ab.shape
+    out = np.zeros((n, n))
+    for d in range(width):
+        out[np.arange(d, n), np.arange(n - d)] = ab[d, : n - d]
+    return out
+
+
+def test_band_sum_equals_coo_assembly():
+    """Summing the element entries straight into band storage (several chunks of elements)
+    gives the matrix of the COO → CSC assembly, both as the band and as the CSC read off it
+    (two summations of the same triplets)."""
+    s, _ = _frame(8, 3, 2)  # 190 elements: more than one band chunk
+    dm = build_dof_map(s.n_nodes, s.joints, s.support_mask, s.rigid_links, s.nodes)
+    perm, b = band_order(s.n_nodes, s.elements.connectivity, dm.master // 6)
+    dm = dm.permuted(perm)
+    ref = assemble_reduced(s, dm, lower=True).toarray()
+    low, ab = assemble_reduced(s, dm, band=b)
+    assert ab is not None and ab.shape == (b + 1, dm.n_reduced) and ab.flags.f_contiguous
+    scale = np.abs(ref).max()
+    np.testing.assert_allclose(low.toarray(), ref, rtol=0, atol=1e-15 * scale)
+    np.testing.assert_allclose(_band_to_dense_lower(ab), ref, rtol=0, atol=1e-15 * scale)
+    assert low.has_sorted_indices and np.all(np.diff(low.indptr) > 0)
+
+
+def test_band_sum_too_narrow_returns_no_band():
+    """A band narrower than the matrix is detected: no band, and the CSC is still right."""
+    s, _ = _frame(5, 1, 2)
+    dm = build_dof_map(s.n_nodes, s.joints, s.support_mask, s.rigid_links, s.nodes)
+    ref = assemble_reduced(s, dm, lower=True).toarray()
+    low, ab = assemble_reduced(s, dm, band=3)
+    assert ab is None
+    np.testing.assert_allclose(low.toarray(), ref, rtol=0, atol=1e-15 * np.abs(ref).max())
+
+
+def test_band_with_a_rigid_link_the_node_graph_does_not_show():
+    """A rigid link between the two ends of a long frame couples nodes the element graph
+    keeps far apart: the band sum finds the matrix wider than band_order said and the band
+    back-end still solves it exactly (SuperLU's displacements)."""
+    s, case = _frame(12, 1, 1)
+    roof = np.flatnonzero(s.nodes[:, 2] > 0)
+    first = roof[np.argmin(s.nodes[roof, 0])]
+    last = roof[np.argmax(s.nodes[roof, 0])]
+    linked = Structure(s.nodes, s.elements, supports=s.supports, rigid_links=[(first, last)])
+    dm = build_dof_map(linked.n_nodes, linked.joints, linked.support_mask,
+                       linked.rigid_links, linked.nodes)
+    perm, b = band_order(linked.n_nodes, linked.elements.connectivity, dm.master // 6)
+    assert assemble_reduced(linked, dm.permuted(perm), band=b)[1] is None
+    band = Analysis(linked, backend="band")
+    assert band.backend == "band"
+    ref = Analysis(linked, backend="splu").solve(case).displacements
+    np.testing.assert_allclose(band.solve(case).displacements, ref, rtol=1e-9,
+                               atol=1e-9 * np.abs(ref).max())

@@ -72,23 +72,29 @@ class Analysis:
             self.backend = choose_backend(backend, dofmap.n_reduced)
             perm = None
             edges, node_of = self._node_edges(), dofmap.master // 6
-            if backend == "auto" and prefer_band(self.backend, dofmap.n_reduced):
-                # a slender structure goes to the band solver when its band is narrow
+            half_bandwidth = None
+            if self.backend == "band" or (
+                backend == "auto" and prefer_band(self.backend, dofmap.n_reduced)
+            ):  # a slender structure goes to the band solver when its band is narrow
                 band_perm, half_bandwidth = band_order(structure.n_nodes, edges, node_of)
-                if half_bandwidth <= BAND_MAX:
+                if self.backend == "band" or half_bandwidth <= BAND_MAX:
                     self.backend, perm = "band", band_perm
             if perm is None:
                 perm = fill_reducing_order(structure.n_nodes, edges, node_of, self.backend)
             if np.any(perm != np.arange(perm.size)):
                 dofmap = dofmap.permuted(perm)  # assemble directly in the factorisation order
         self.dofmap = dofmap
-        self._lower = assemble_reduced(structure, dofmap, lower=True)  # chunk by chunk
+        band = None
+        if self.backend == "band":  # summed straight into band storage
+            self._lower, band = assemble_reduced(structure, dofmap, band=half_bandwidth)
+        else:
+            self._lower = assemble_reduced(structure, dofmap, lower=True)  # chunk by chunk
         self._stiffness = None
         if dofmap.n_reduced == 0:
             return
         try:
             self._factor = Factorization(
-                self._lower, backend=self.backend, ordered=True, lower=True
+                self._lower, backend=self.backend, ordered=True, lower=True, band=band
             )
         except NumericallySingular as exc:
             raise diagnose(self.stiffness, self.dofmap, structure, str(exc)) from None

@@ -82,8 +82,87 @@ _IU, _JU = np.triu_indices(12)
 _FLAT_UPPER = 12 * _IU + _JU
 
 
+class _Coo:
+    """Collects the lower-triangle triplets of :func:`assemble_reduced` for one COO → CSC."""
+
+    def __init__(self, n: int, itype):
+        self.n, self.itype = n, itype
+        self.rows, self.cols, self.vals = [], [], []
+
+    def add(self, lo, hi, vals) -> None:
+        """Entries ``K[hi, lo] += vals`` (``hi >= lo``)."""
+        self.rows.append(hi.reshape(-1))
+        self.cols.append(lo.reshape(-1))
+        self.vals.append(vals.reshape(-1))
+
+    def lower(self) -> sp.csc_matrix:
+        parts = (self.rows, self.cols, self.vals)
+        if not self.rows:
+            parts = ([np.zeros(0, self.itype)], [np.zeros(0, self.itype)], [np.zeros(0)])
+        rr, cc, vv = (np.concatenate(x) if len(x) > 1 else x[0] for x in parts)
+        self.rows, self.cols, self.vals = [], [], []
+        low = sp.coo_matrix((vv, (rr, cc)), shape=(self.n, self.n))
+        del rr, cc, vv
+        return low.tocsc()
+
+
+class _BandSum:
+    """Sums the lower-triangle entries of :func:`assemble_reduced` straight into LAPACK lower
+    band storage, ``ab[i - j, j] = K[i, j]`` (Fortran order, the layout ``dpbtrf`` factorises
+    in place); ``fits`` turns false if an entry lies outside the band allocated.
+
+    ``chunk`` elements at a time keep the temporaries of a chunk (about 2.4 kB per element)
+    under a quarter of the band: glibc's heap trim threshold is twice its largest freed
+    mmap (typically the band itself), and with the band and all the temporaries above it
+    the heap grew past that threshold, so glibc returned the pages after each solve and
+    faulted them in again on the next (1,600 faults, +3 ms on a 1,000-element frame;
+    measured with ``mallinfo2`` and ``getrusage``).
+    """
+
+    BYTES_PER_ELEMENT = 2_400
+
+    def __init__(self, n: int, half_bandwidth: int):
+        self.width = half_bandwidth + 1
+        band_bytes = 8 * self.width * n
+        self.chunk = max(128, min(ASSEMBLY_CHUNK, band_bytes // (4 * self.BYTES_PER_ELEMENT)))
+        self.ab = np.zeros((self.width, n), order="F")
+        self.flat = self.ab.reshape(-1, order="F")  # a view: ab[i - j, j] is flat[w j + i - j]
+        self.fits = True
+
+    def add(self, lo, hi, vals) -> None:
+        """Entries ``K[hi, lo] += vals`` (``hi >= lo``)."""
+        if not self.fits or lo.size == 0:
+            return
+        position = hi.astype(np.intp).reshape(-1)
+        position -= lo.reshape(-1)
+        if position.max() >= self.width:  # a coupling the node graph did not show
+            self.fits = False
+            return
+        position += self.width * lo.astype(np.intp).reshape(-1)
+        np.add.at(self.flat, position, vals.reshape(-1))  # numpy >= 1.25: faster than bincount
+
+    def lower(self) -> sp.csc_matrix:
+        """The lower triangle read off the band: column by column, rows ascending (a sorted
+        CSC, no COO → CSC conversion)."""
+        width, n = self.ab.shape
+        nz = np.flatnonzero(self.flat != 0)  # (a bool array: 5x faster than on the floats)
+        col = nz // width
+        itype = np.int32 if n < 2**31 - 1 else np.int64
+        indices = (nz - col * (width - 1)).astype(itype)  # i = j + (k - w j)
+        indptr = np.zeros(n + 1, dtype=itype)
+        np.cumsum(np.bincount(col, minlength=n), out=indptr[1:])
+        low = sp.csc_matrix((self.flat[nz], indices, indptr), shape=(n, n))
+        low.has_sorted_indices = True
+        return low
+
+
 def assemble_reduced(
-    structure, dofmap: DofMap, k_elements: np.ndarray | None = None, *, lower: bool = False
+    structure,
+    dofmap: DofMap,
+    k_elements: np.ndarray | None = None,
+    *,
+    lower: bool = False,
+    band: int | None = None,
 ):
     r"""Reduced stiffness :math:`K_r = T^T K T` on the master DOFs, CSC, symmetric.
 
@@ -101,32 +180,40 @@ def assemble_reduced(
     lower : bool
         Return only the lower triangle (with the diagonal), as the factorisations read it;
         otherwise the full symmetric matrix.
+    band : int, optional
+        Sum the lower triangle straight into LAPACK band storage for this half-bandwidth
+        [unknowns] (see :func:`.ordering.band_order`) and return it too (implies ``lower``);
+        the CSC matrix is then read off the band, and no triplet array outlives its chunk.
+        If the matrix turns out wider, the band returned is ``None`` (the CSC is right).
 
     Returns
     -------
     scipy.sparse.csc_matrix
         ``(n_reduced, n_reduced)`` [N/m, N/rad, N·m/rad].
+    (band + 1, n_reduced) array, Fortran order, or None
+        With ``band``: ``ab[i - j, j] = K_r[i, j]`` for ``0 <= i - j <= band``.
     """
     n = dofmap.n_reduced
+    sink = _BandSum(n, band) if band is not None else None
     itype = np.int32 if 6 * structure.n_nodes < 2**31 - 1 else np.int64
+    coo = _Coo(n, itype)
+    out = coo if sink is None else sink
     plain = dofmap.plain.astype(itype)
     red = plain[element_dofs(structure.elements.connectivity)]
     clean = (red >= 0).all(axis=1)
-    rr, cc, vv = [], [], []
     # the elements off supports and joint clusters, a chunk at a time (the 78 entries on and
     # above the diagonal of a chunk's element matrices, then only the triplets are kept)
     index = np.flatnonzero(clean)
-    for a in range(0, index.size, ASSEMBLY_CHUNK):
-        part = index[a:a + ASSEMBLY_CHUNK]
+    chunk = ASSEMBLY_CHUNK if sink is None else sink.chunk
+    for a in range(0, index.size, chunk):
+        part = index[a:a + chunk]
         if k_elements is None:
             upper = element_matrices(structure, part, _FLAT_UPPER)
         else:
             upper = np.take(k_elements[part].reshape(-1, 144), _FLAT_UPPER, axis=1)
         rc = red[part]
         ri, rj = np.take(rc, _IU, axis=1), np.take(rc, _JU, axis=1)
-        rr.append(np.maximum(ri, rj).reshape(-1))
-        cc.append(np.minimum(ri, rj).reshape(-1))
-        vv.append(upper.reshape(-1))
+        out.add(np.minimum(ri, rj), np.maximum(ri, rj), upper)
         del upper, rc, ri, rj
     rest = np.flatnonzero(~clean)
     k_rest = element_matrices(structure, rest) if k_elements is None else k_elements[rest]
@@ -134,22 +221,18 @@ def assemble_reduced(
     if rows.size:
         pr, pc = plain[rows], plain[cols]
         fast = (pr >= pc) & (pc >= 0)
-        rr.append(pr[fast])
-        cc.append(pc[fast])
-        vv.append(vals[fast])
+        out.add(pc[fast], pr[fast], vals[fast])
         slow = (pr == -2) | (pc == -2)
         if slow.any():
             er, ec, ev = _expand(rows[slow], cols[slow], vals[slow], dofmap.T)
             keep = er >= ec
-            rr.append(er[keep].astype(itype))
-            cc.append(ec[keep].astype(itype))
-            vv.append(ev[keep])
-    if not rr:
-        rr, cc, vv = [np.zeros(0, itype)], [np.zeros(0, itype)], [np.zeros(0)]
-    rr, cc, vv = (np.concatenate(x) if len(x) > 1 else x[0] for x in (rr, cc, vv))
-    low = sp.coo_matrix((vv, (rr, cc)), shape=(n, n))
-    del rr, cc, vv
-    low = low.tocsc()
+            out.add(ec[keep].astype(itype), er[keep].astype(itype), ev[keep])
+    if sink is not None:
+        if sink.fits:
+            return sink.lower(), sink.ab
+        del sink  # too narrow: assemble again through COO (rare: rigid links far apart)
+        return assemble_reduced(structure, dofmap, k_elements, lower=True), None
+    low = coo.lower()
     return low if lower else symmetric_from_lower(low)
 
 

@@ -134,7 +134,11 @@ class _Band:
     #: Columns per pass when the band is filled (bounds the index temporaries).
     COLUMNS = 16_384
 
-    def __init__(self, low: sp.csc_matrix):
+    def __init__(self, low: sp.csc_matrix, band: np.ndarray | None = None):
+        if band is not None:  # filled by the assembly (``assemble_reduced(band=True)``)
+            self.bandwidth = band.shape[0] - 1
+            self._factorise(band)
+            return
         n = low.shape[0]
         low.sort_indices()  # the last entry of each column is then its lowest row
         ptr, rows, vals = low.indptr, low.indices, low.data
@@ -150,6 +154,9 @@ class _Band:
             a, b = ptr[c0], ptr[c1]
             col = np.repeat(np.arange(c0, c1), np.diff(ptr[c0:c1 + 1]))
             flat[self.bandwidth * col + rows[a:b]] = vals[a:b]
+        self._factorise(ab)
+
+    def _factorise(self, ab: np.ndarray) -> None:
         try:
             self.factor = scipy.linalg.cholesky_banded(ab, lower=True, overwrite_ab=True,
                                                        check_finite=False)
@@ -273,7 +280,12 @@ _CLASSES = {"splu": _Splu, "band": _Band, "cholmod": _Cholmod, "pardiso": _Pardi
             "dense": _Dense}
 
 
-def make_factor(backend: str, lower: sp.csc_matrix):
+def make_factor(backend: str, lower: sp.csc_matrix, band: np.ndarray | None = None):
     """Factorise ``lower`` (lower triangle of an SPD matrix) with a concrete ``backend``;
-    the result has ``solve(b)``. Raises :class:`NumericallySingular` if it is not SPD."""
+    the result has ``solve(b)``. Raises :class:`NumericallySingular` if it is not SPD.
+
+    ``band``: for ``"band"``, the same matrix already in LAPACK lower band storage (Fortran
+    order; factorised in place)."""
+    if band is not None and backend == "band":
+        return _Band(lower, band)
     return _CLASSES[backend](lower)

@@ -103,6 +103,9 @@ class Factorization:
         otherwise it is ordered here on the graph of its unknowns.
     lower : bool
         True when ``K`` holds only its lower triangle (with the diagonal).
+    band : (n_bands, n) array, optional
+        For the band back-end: the lower triangle of ``K`` (ordered, ``lower``) already in
+        LAPACK band storage, Fortran order; it is factorised in place.
 
     Raises
     ------
@@ -118,6 +121,7 @@ class Factorization:
         backend: str = "auto",
         ordered: bool = False,
         lower: bool = False,
+        band: np.ndarray | None = None,
     ):
         K = K if isinstance(K, sp.csc_matrix) else sp.csc_matrix(K)
         n = K.shape[0]
@@ -138,7 +142,7 @@ class Factorization:
         self.lower = sp.tril(K, format="csc") if not lower else K
         self.norm = _inf_norm_from_lower(self.lower)  # ‖K‖∞
         self._diag = self.lower.diagonal()
-        self._impl = make_factor(self.backend, self.lower)
+        self._impl = make_factor(self.backend, self.lower, band if self.perm is None else None)
         check_regular(self._solve_unit_diagonal, self._apply_unit_diagonal, n)
 
     def matvec(self, x: np.ndarray) -> np.ndarray:
