@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .beam import global_stiffness
+from .beam import coefficient_table, global_from_table
 from .constraints import DofMap
 from .joints import joint_spring_matrices
 
@@ -26,14 +26,18 @@ def element_dofs(pairs: np.ndarray) -> np.ndarray:
     return (6 * pairs[:, :, None] + np.arange(6)).reshape(-1, 12)
 
 
-def element_matrices(structure, subset=slice(None), entries=None) -> np.ndarray:
+def coefficients(structure) -> np.ndarray:
+    """The :func:`.beam.coefficient_table` of all frame elements, ``(n_elements, 21)``."""
+    el = structure.elements
+    return coefficient_table(structure.lengths, el.E, el.G, el.A, el.Iy, el.Iz, el.J)
+
+
+def element_matrices(structure, subset=slice(None), entries=None, table=None) -> np.ndarray:
     """Global 12×12 stiffness of the frame elements ``subset`` (all by default)
     [N/m, N/rad, N·m/rad], ``(n, 12, 12)``; with ``entries`` (flat indices ``12 i + j``)
-    only those, ``(n, m)``."""
-    el = structure.elements
-    k = global_stiffness(structure.lengths[subset], el.E[subset], el.G[subset], el.A[subset],
-                         el.Iy[subset], el.Iz[subset], el.J[subset], structure.rotations[subset],
-                         entries)
+    only those, ``(n, m)``. ``table``: :func:`coefficients` of all elements, if at hand."""
+    table = coefficients(structure) if table is None else table
+    k = global_from_table(table[subset], structure.rotations[subset], entries)
     return k if entries is not None else k.reshape(-1, 12, 12)
 
 
@@ -205,10 +209,11 @@ def assemble_reduced(
     # above the diagonal of a chunk's element matrices, then only the triplets are kept)
     index = np.flatnonzero(clean)
     chunk = ASSEMBLY_CHUNK if sink is None else sink.chunk
+    table = coefficients(structure) if k_elements is None else None
     for a in range(0, index.size, chunk):
         part = index[a:a + chunk]
         if k_elements is None:
-            upper = element_matrices(structure, part, _FLAT_UPPER)
+            upper = element_matrices(structure, part, _FLAT_UPPER, table)
         else:
             upper = np.take(k_elements[part].reshape(-1, 144), _FLAT_UPPER, axis=1)
         rc = red[part]
@@ -216,7 +221,10 @@ def assemble_reduced(
         out.add(np.minimum(ri, rj), np.maximum(ri, rj), upper)
         del upper, rc, ri, rj
     rest = np.flatnonzero(~clean)
-    k_rest = element_matrices(structure, rest) if k_elements is None else k_elements[rest]
+    if k_elements is None:
+        k_rest = element_matrices(structure, rest, None, table)
+    else:
+        k_rest = k_elements[rest]
     rows, cols, vals = _triplets_subset(structure, k_rest, rest, itype)
     if rows.size:
         pr, pc = plain[rows], plain[cols]

@@ -21,6 +21,7 @@ __all__ = [
     "local_end_forces",
     "rotate_to_global",
     "global_stiffness",
+    "coefficient_table",
     "consistent_uniform_loads",
     "to_local",
     "to_global",
@@ -83,18 +84,39 @@ def local_stiffness(length, E, G, A, Iy, Iz, J):
         Local stiffness [N/m, N/rad, N·m/m, N·m/rad]; for example ``k[1, 1] = 12 E Iz / L³``,
         ``k[0, 0] = E A / L``, ``k[3, 3] = G J / L``.
     """
+    values = coefficient_table(length, E, G, A, Iy, Iz, J)
+    # one contiguous gather writes all 144 entries (faster than 54 strided writes)
+    return np.take(values, _GATHER, axis=1).reshape(-1, 12, 12)
+
+
+def coefficient_table(length, E, G, A, Iy, Iz, J) -> np.ndarray:
+    r"""The stiffness coefficients of each element, ``(n, 21)``: column 0 is 0, then each of
+    :math:`EA/L, GJ/L, 12EI_z/L^3, 6EI_z/L^2, 4EI_z/L, 2EI_z/L` and the same with
+    :math:`I_y` as ``+value, -value`` [N/m, N·m/rad, N/m, N, N·m, N·m, ...]; the entries of
+    :func:`local_stiffness` and :func:`global_stiffness` are gathered from it.
+
+    Parameters
+    ----------
+    length, E, G, A, Iy, Iz, J : (n,) arrays
+        As in :func:`local_stiffness` [m, Pa, Pa, m², m⁴, m⁴, m⁴].
+    """
     L = np.asarray(length, float)
-    n = L.shape[0]
     ea = E * A / L
     gj = G * J / L
     z3, z2, z1, z0 = 12 * E * Iz / L**3, 6 * E * Iz / L**2, 4 * E * Iz / L, 2 * E * Iz / L
     y3, y2, y1, y0 = 12 * E * Iy / L**3, 6 * E * Iy / L**2, 4 * E * Iy / L, 2 * E * Iy / L
-    values = np.zeros((n, 1 + 2 * len(_COEFFICIENTS)))  # column 0 stays 0
+    values = np.zeros((L.shape[0], 1 + 2 * len(_COEFFICIENTS)))  # column 0 stays 0
     for c, v in enumerate((ea, gj, z3, z2, z1, z0, y3, y2, y1, y0)):
         values[:, 1 + 2 * c] = v
         values[:, 2 + 2 * c] = -v
-    # one contiguous gather writes all 144 entries (faster than 54 strided writes)
-    return np.take(values, _GATHER, axis=1).reshape(n, 12, 12)
+    return values
+
+
+def _column(name: str) -> int:
+    """Column of ``coefficient_table`` for a coefficient name, ``"-"`` for its negative."""
+    if name == "0":
+        return 0
+    return 1 + 2 * _COEFFICIENTS.index(name.lstrip("-")) + name.startswith("-")
 
 
 _COEFFICIENTS = ("ea", "gj", "z3", "z2", "z1", "z0", "y3", "y2", "y1", "y0")
@@ -116,8 +138,7 @@ def _gather_index() -> np.ndarray:
     """Column of the coefficient table (+value, -value pairs) for each of the 144 entries."""
     index = np.zeros(144, dtype=np.intp)
     for i, j, name in _UPPER:
-        c = 1 + 2 * _COEFFICIENTS.index(name.lstrip("-")) + name.startswith("-")
-        index[12 * i + j] = index[12 * j + i] = c
+        index[12 * i + j] = index[12 * j + i] = _column(name)
     return index
 
 
@@ -240,29 +261,40 @@ def global_stiffness(length, E, G, A, Iy, Iz, J, rotation, entries=None):
         Row-major flattened global matrices (or the ``entries`` asked for)
         [N/m, N/rad, N·m/m, N·m/rad].
     """
-    L = np.asarray(length, float)
+    table = coefficient_table(length, E, G, A, Iy, Iz, J)
+    return global_from_table(table, rotation, entries)
+
+
+#: The six 3×3 blocks of :func:`global_stiffness` as combinations of ``P_1, P_2, P_3,
+#: e_2 e_3ᵀ, e_3 e_2ᵀ``, as columns of :func:`coefficient_table`.
+_BLOCKS = (
+    ("ea", "z3", "y3", "0", "0"),  # Ktt
+    ("-ea", "-z3", "-y3", "0", "0"),  # -Ktt
+    ("0", "0", "0", "z2", "-y2"),  # Ktr
+    ("0", "0", "0", "-z2", "y2"),  # -Ktr
+    ("gj", "y1", "z1", "0", "0"),  # Krr
+    ("-gj", "y0", "z0", "0", "0"),  # Krr'
+)
+_BLOCK_COLUMNS = np.array([[_column(c) for c in row] for row in _BLOCKS]).reshape(-1)
+_AXIS_A, _AXIS_B = np.array([0, 1, 2, 1, 2]), np.array([0, 1, 2, 2, 1])
+
+
+def global_from_table(table: np.ndarray, rotation, entries=None) -> np.ndarray:
+    """:func:`global_stiffness` from the elements' :func:`coefficient_table` (computed once
+    for all elements when the matrices are made a chunk at a time)."""
     R = np.asarray(rotation, float)
-    n = L.shape[0]
-    ea = E * A / L
-    gj = G * J / L
-    z3, z2, z1, z0 = 12 * E * Iz / L**3, 6 * E * Iz / L**2, 4 * E * Iz / L, 2 * E * Iz / L
-    y3, y2, y1, y0 = 12 * E * Iy / L**3, 6 * E * Iy / L**2, 4 * E * Iy / L, 2 * E * Iy / L
-    outer = (R[:, :, :, None] * R[:, :, None, :]).reshape(n, 3, 9)  # P_k, row-major
-    coef = np.empty((n, 3, 3))  # Ktt, Krr, Krr' as combinations of P_1, P_2, P_3
-    coef[:, 0, 0], coef[:, 0, 1], coef[:, 0, 2] = ea, z3, y3
-    coef[:, 1, 0], coef[:, 1, 1], coef[:, 1, 2] = gj, y1, z1
-    coef[:, 2, 0], coef[:, 2, 1], coef[:, 2, 2] = -gj, y0, z0
-    sym = np.matmul(coef, outer)
-    table = np.empty((n, 6, 9))
-    table[:, 0] = sym[:, 0]
-    np.negative(sym[:, 0], out=table[:, 1])
-    table[:, 4:6] = sym[:, 1:3]
-    e23 = (R[:, 1, :, None] * R[:, 2, None, :]).reshape(n, 9)
-    e32 = (R[:, 2, :, None] * R[:, 1, None, :]).reshape(n, 9)
-    np.subtract(z2[:, None] * e23, y2[:, None] * e32, out=table[:, 2])
-    np.negative(table[:, 2], out=table[:, 3])
+    n = R.shape[0]
+    # the five products e_a e_bᵀ (P_1, P_2, P_3, e_2 e_3ᵀ, e_3 e_2ᵀ), row-major, formed with
+    # the elements along the last axis (long inner loops: 4x faster than (n, 5, 3, 3)
+    # broadcasting), and the six blocks as one batched (6 × 5) @ (5 × 9) product
+    axes = np.ascontiguousarray(R.reshape(n, 9).T).reshape(3, 3, n)
+    outer = axes[_AXIS_A][:, :, None, :] * axes[_AXIS_B][:, None, :, :]
+    basis = np.ascontiguousarray(outer.reshape(45, n).T).reshape(n, 5, 9)
+    del outer
+    coef = np.take(table, _BLOCK_COLUMNS, axis=1).reshape(n, 6, 5)
+    blocks = np.matmul(coef, basis)
     index = _GLOBAL_GATHER if entries is None else _GLOBAL_GATHER[np.asarray(entries)]
-    return np.take(table.reshape(n, 54), index, axis=1)  # one contiguous gather
+    return np.take(blocks.reshape(n, 54), index, axis=1)  # one contiguous gather
 
 
 def consistent_uniform_loads(length, w_local):
