@@ -149,6 +149,27 @@ def test_local_stiffness_symmetric_and_rigid_body_free():
         np.testing.assert_allclose(f, 0.0, atol=1e-9 * np.abs(k[e]).max())
 
 
+def test_element_axes_against_cross_products():
+    """Local axes: e_x along the element, e_z = e_x × r / |e_x × r|, e_y = e_z × e_x (numpy's
+    cross products, the definition in the module docstring), an orthonormal right-handed
+    frame with the reference on the +y side; lengths against numpy.linalg.norm."""
+    rng = np.random.default_rng(13)
+    x_a, x_b, ref = rng.standard_normal((3, 25, 3))
+    length, rotation, sin_ref = element_axes(x_a, x_b, ref)
+    d = x_b - x_a
+    ex = d / np.linalg.norm(d, axis=1)[:, None]
+    ez = np.cross(ex, ref / np.linalg.norm(ref, axis=1)[:, None])
+    np.testing.assert_allclose(sin_ref, np.linalg.norm(ez, axis=1), rtol=1e-14)
+    ez /= np.linalg.norm(ez, axis=1)[:, None]
+    expected = np.stack([ex, np.cross(ez, ex), ez], axis=1)
+    np.testing.assert_allclose(rotation, expected, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(length, np.linalg.norm(d, axis=1), rtol=1e-15)
+    np.testing.assert_allclose(rotation @ np.swapaxes(rotation, 1, 2), np.broadcast_to(
+        np.eye(3), (25, 3, 3)), atol=1e-15)  # fmt: skip
+    np.testing.assert_allclose(np.linalg.det(rotation), 1.0, rtol=1e-14)
+    assert np.all(np.einsum("nj,nj->n", rotation[:, 1], ref) > 0)
+
+
 def test_closed_form_global_stiffness_equals_rotated_local_matrix():
     """The closed-form global matrices (outer products of the local axes) equal the explicit
     12×12 congruence TᵀK_lT of the local matrix (a second method, built independently: batched

@@ -140,3 +140,13 @@ def test_errors_share_one_base_class():
     """Every error derives from StiffkitError (one except clause catches them all)."""
     with pytest.raises(StiffkitError):
         Structure(np.zeros((2, 2)))
+
+
+def test_supports_on_one_node_combine():
+    """Two supports on one node fix the union of their DOFs (a pin plus a rotation lock is a
+    clamp); the mask of other nodes stays free."""
+    s = Structure(NODES, _frame(), supports=[Support(0, "translations"), Support(0, ("rz",)),
+                                             Support(2, "rotations"), Support(0, ("rx", "ry"))])
+    np.testing.assert_array_equal(s.support_mask[0], [True] * 6)
+    np.testing.assert_array_equal(s.support_mask[1], [False] * 6)
+    np.testing.assert_array_equal(s.support_mask[2], [False] * 3 + [True] * 3)

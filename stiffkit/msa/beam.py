@@ -48,18 +48,28 @@ def element_axes(x_a, x_b, reference):
     sin_ref : (n,) array
         Sine of the angle between element axis and reference vector [-] (0: parallel).
     """
-    d = np.asarray(x_b, float) - np.asarray(x_a, float)
-    length = np.linalg.norm(d, axis=1)
+    # component by component with the elements along the last axis (np.cross and
+    # np.linalg.norm on (n, 3) arrays cost 6x more for a thousand elements)
+    d = (np.asarray(x_b, float) - np.asarray(x_a, float)).T
+    r = np.asarray(reference, float).T
+    length = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    axes = np.empty((3, 3, d.shape[1]))  # [axis, component, element]
+    ex, ey, ez = axes
     with np.errstate(invalid="ignore", divide="ignore"):
-        ex = d / length[:, None]
-        ref = np.asarray(reference, float)
-        ref_n = ref / np.linalg.norm(ref, axis=1)[:, None]
-        ez = np.cross(ex, ref_n)
-        sin_ref = np.linalg.norm(ez, axis=1)
-        ez = ez / sin_ref[:, None]
-    ey = np.cross(ez, ex)
-    rotation = np.stack([ex, ey, ez], axis=1)
-    return length, rotation, sin_ref
+        np.divide(d, length, out=ex)
+        r = r / np.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+        _cross(ex, r, out=ez)
+        sin_ref = np.sqrt(ez[0] * ez[0] + ez[1] * ez[1] + ez[2] * ez[2])
+        ez /= sin_ref
+    _cross(ez, ex, out=ey)
+    return length, np.ascontiguousarray(axes.transpose(2, 0, 1)), sin_ref
+
+
+def _cross(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
+    """``out = a × b`` for (3, n) arrays of vectors stored by component."""
+    np.subtract(a[1] * b[2], a[2] * b[1], out=out[0])
+    np.subtract(a[2] * b[0], a[0] * b[2], out=out[1])
+    np.subtract(a[0] * b[1], a[1] * b[0], out=out[2])
 
 
 def local_stiffness(length, E, G, A, Iy, Iz, J):

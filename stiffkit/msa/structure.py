@@ -137,9 +137,12 @@ class Structure:
         self._check_elements()
         self._check_joints()
         mask = np.zeros((self.n_nodes, 6), dtype=bool)
-        for s in supports:
-            self._check_node(s.node, "Support.node")
-            mask[s.node] |= s.dofs
+        if supports:
+            fixed = np.fromiter((s.node for s in supports), dtype=np.int64, count=len(supports))
+            bad = np.flatnonzero(fixed >= self.n_nodes)
+            if bad.size:
+                self._check_node(int(fixed[bad[0]]), "Support.node")
+            np.logical_or.at(mask, fixed, np.array([s.dofs for s in supports], dtype=bool))
         mask.setflags(write=False)
         object.__setattr__(self, "support_mask", mask)
 
@@ -177,7 +180,7 @@ class Structure:
             )
         xa, xb = self.nodes[conn[:, 0]], self.nodes[conn[:, 1]]
         d = xb - xa
-        length = np.linalg.norm(d, axis=1)
+        length = np.sqrt(np.einsum("ij,ij->i", d, d))
         short = np.flatnonzero(length <= COINCIDENT_RTOL * self.size)
         if short.size:
             e = int(short[0])
