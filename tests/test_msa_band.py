@@ -164,3 +164,24 @@ def test_band_with_a_rigid_link_the_node_graph_does_not_show():
     ref = Analysis(linked, backend="splu").solve(case).displacements
     np.testing.assert_allclose(band.solve(case).displacements, ref, rtol=1e-9,
                                atol=1e-9 * np.abs(ref).max())
+
+
+def test_band_runs_on_one_blas_thread_and_restores_the_count(monkeypatch):
+    """The band factorisation runs with one OpenBLAS thread (faster there, measured in
+    backends.BAND_ONE_THREAD_MAX) and leaves the process's thread counts as they were."""
+    from threadpoolctl import threadpool_info
+
+    before = [(lib["filepath"], lib["num_threads"]) for lib in threadpool_info()]
+    seen = []
+    factorise = backends.scipy.linalg.cholesky_banded
+
+    def spy(*args, **kwargs):
+        seen.extend(lib["num_threads"] for lib in threadpool_info()
+                    if lib["internal_api"] == "openblas")  # fmt: skip
+        return factorise(*args, **kwargs)
+
+    monkeypatch.setattr(backends.scipy.linalg, "cholesky_banded", spy)
+    s, case = _frame(6, 2, 3)
+    Analysis(s, backend="band").solve(case)
+    assert seen and set(seen) == {1}
+    assert [(lib["filepath"], lib["num_threads"]) for lib in threadpool_info()] == before

@@ -49,6 +49,32 @@ CHOLMOD_SUPERNODAL_SIZE = 50_000
 #: ``"auto"`` takes the band back-end up to this half-bandwidth [unknowns]: its ``n b²`` flops
 #: then stay below 1e5 per unknown (see :func:`prefer_band` for measurements).
 BAND_MAX = 300
+#: Up to this half-bandwidth the band back-end runs on one BLAS thread: OpenBLAS's threads cost
+#: more than they bring to the small blocks of ``dpbtrf`` (half-bandwidth 125: 2,280 unknowns
+#: 2.0 ms on one thread vs 2.3 ms on two, 218,000 unknowns 0.25 s vs 0.28 s; 300: 0.066 s vs
+#: 0.068 s for 20,000; measured on 2 cores).
+BAND_ONE_THREAD_MAX = BAND_MAX
+
+
+@functools.lru_cache(maxsize=1)
+def _blas_libraries():
+    """The OpenBLAS libraries loaded in this process (threadpoolctl), or None."""
+    try:
+        from threadpoolctl import ThreadpoolController
+    except ImportError:  # pragma: no cover - a dependency; without it BLAS keeps its threads
+        return None
+    return ThreadpoolController().select(internal_api="openblas")
+
+
+@contextlib.contextmanager
+def _one_blas_thread(enabled: bool = True):
+    """Run the block on one OpenBLAS thread (if ``enabled``), then restore the count."""
+    libraries = _blas_libraries() if enabled else None
+    if not libraries:
+        yield
+        return
+    with libraries.limit(limits=1):
+        yield
 
 
 class NumericallySingular(Exception):
@@ -157,14 +183,17 @@ class _Band:
         self._factorise(ab)
 
     def _factorise(self, ab: np.ndarray) -> None:
+        self.one_thread = self.bandwidth <= BAND_ONE_THREAD_MAX
         try:
-            self.factor = scipy.linalg.cholesky_banded(ab, lower=True, overwrite_ab=True,
-                                                       check_finite=False)
+            with _one_blas_thread(self.one_thread):
+                self.factor = scipy.linalg.cholesky_banded(ab, lower=True, overwrite_ab=True,
+                                                           check_finite=False)
         except np.linalg.LinAlgError as exc:  # not positive definite
             raise NumericallySingular(str(exc)) from exc
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        return scipy.linalg.cho_solve_banded((self.factor, True), b, check_finite=False)
+        with _one_blas_thread(self.one_thread):
+            return scipy.linalg.cho_solve_banded((self.factor, True), b, check_finite=False)
 
 
 class _Dense:
