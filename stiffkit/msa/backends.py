@@ -130,9 +130,9 @@ def prefer_band(auto_choice: str, n: int) -> bool:
     :data:`DENSE_SIZE` unknowns ``"auto"`` is dense and stays so).
 
     Measured side by side on the frames of ``benchmarks/msa_scaling.py`` (half-bandwidth
-    about 125): 96 elements band 2.4 ms, SuperLU 4.0 ms; 1,025 elements band 11 ms, PARDISO
-    14 ms, SuperLU 22 ms; 9,990 elements band 0.11 s, PARDISO 0.11 s; 99,970 elements band
-    0.88 s and 552 MiB, PARDISO 0.98 s and 683 MiB, SuperLU 2.0 s and 732 MiB.
+    about 125): 96 elements band 2.1 ms, SuperLU 3.3 ms; 1,025 elements band 6.9 ms, PARDISO
+    11 ms, SuperLU 20 ms; 9,990 elements band 0.062 s, PARDISO 0.089 s; 99,970 elements band
+    0.70 s and 483 MiB, PARDISO 0.79 s and 683 MiB, SuperLU 1.9 s and 791 MiB.
     """
     return auto_choice in ("splu", "pardiso", "cholmod") and n >= DENSE_SIZE
 
