@@ -102,5 +102,27 @@ def test_two_bearing_tilt():
     tilt = (F / k1 + F / k2) / d
     np.testing.assert_allclose(M / two_bearing_tilt_stiffness(k1, k2, d), tilt, rtol=1e-14)
     np.testing.assert_allclose(rao_printed_tilt_compliance(k1, k2, d) * M, 16 * tilt, rtol=1e-14)
-    with pytest.raises(InputError, match="d must be a positive"):
+    with pytest.raises(InputError, match=r"d must be a finite positive number \[m\], got -1"):
         two_bearing_tilt_stiffness(k1, k2, -1.0)
+
+
+def test_positive_number_checks_share_one_wording():
+    """The Python API's scalar checks (beams, bearings, the bundled examples) name the
+    argument, its unit and the bad value, and refuse bools, NaN and infinities."""
+    from stiffkit._checks import positive_number
+    from stiffkit.examples.rao_arm import RaoArm
+    from stiffkit.examples.rss6 import RSS6
+
+    assert positive_number("x", np.float32(2.5), "m") == 2.5
+    assert positive_number("x", 0, allow_zero=True) == 0.0
+    for bad in (True, float("nan"), float("inf"), -1.0, 0.0, "1", None):
+        with pytest.raises(InputError, match="x must be a finite positive number"):
+            positive_number("x", bad)
+    with pytest.raises(InputError, match=r"RaoArm.k1 must be a finite positive number \[N/m\]"):
+        RaoArm(k1=0.0)
+    with pytest.raises(InputError, match=r"RaoArm.P must be a finite non-negative number \[N\]"):
+        RaoArm(P=-1.0)
+    with pytest.raises(InputError, match=r"RSS6.diameter must be a finite positive number \[m\]"):
+        RSS6(diameter=float("nan"))
+    with pytest.raises(InputError, match=r"beam Iy must be a finite positive number \[m⁴\]"):
+        cantilever_compliance(1.0, 2e11, 8e10, 1e-4, 0.0, 1e-8, 1e-8)

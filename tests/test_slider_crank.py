@@ -455,7 +455,7 @@ def test_to_dict_and_table(revolution):
         (dict(rpm=float("inf")), "rpm must be finite"),
         (dict(rpm=True), "rpm must be a real number"),
         (dict(gravity=(1.0, 2.0, 3.0)), "gravity"),
-        (dict(rod_mass="2.5"), "rod_mass must be a real number"),
+        (dict(rod_mass="2.5"), r"rod_mass must be a finite positive number \[kg\], got '2.5'"),
     ],
 )
 def test_invalid_parameters(kwargs, match):

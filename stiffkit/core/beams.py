@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._checks import positive_number
 from ..errors import InputError
 
 __all__ = ["cantilever_compliance", "beam_frame_rotation", "adjoint", "uniform_load_tip"]
@@ -54,10 +55,10 @@ def cantilever_compliance(
     ndarray (6, 6)
         [m/N, m/(N·m); rad/N, rad/(N·m)].
     """
+    units = dict(length="m", E="Pa", G="Pa", A="m²", Iy="m⁴", Iz="m⁴", J="m⁴")
     values = dict(length=length, E=E, G=G, A=A, Iy=Iy, Iz=Iz, J=J)
     for k, v in values.items():
-        if not (np.isfinite(v) and v > 0):
-            raise InputError(f"beam {k} must be a positive finite number, got {v!r}")
+        positive_number(f"beam {k}", v, units[k])
     L = float(length)
     C = np.zeros((6, 6))
     C[0, 0] = L / (E * A)

@@ -22,17 +22,15 @@ expression; :func:`rao_printed_tilt_compliance` returns the printed one for comp
 
 from __future__ import annotations
 
-import math
-
-from ..errors import InputError
+from .._checks import positive_number
 
 __all__ = ["two_bearing_tilt_stiffness", "rao_printed_tilt_compliance"]
 
 
-def _positive(name: str, v: float) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
-        raise InputError(f"{name} must be a positive finite number, got {v!r}")
-    return float(v)
+def _bearings(k1, k2, d) -> tuple[float, float, float]:
+    """Checked radial stiffnesses [N/m] and spacing [m] of two bearings."""
+    return positive_number("k1", k1, "N/m"), positive_number("k2", k2, "N/m"), positive_number(
+        "d", d, "m")
 
 
 def two_bearing_tilt_stiffness(k1: float, k2: float, d: float) -> float:
@@ -41,7 +39,7 @@ def two_bearing_tilt_stiffness(k1: float, k2: float, d: float) -> float:
 
     Use it as a joint's ``tilt`` in the stiffness spec.
     """
-    k1, k2, d = _positive("k1", k1), _positive("k2", k2), _positive("d", d)
+    k1, k2, d = _bearings(k1, k2, d)
     return d * d * k1 * k2 / (k1 + k2)
 
 
@@ -50,5 +48,5 @@ def rao_printed_tilt_compliance(k1: float, k2: float, d: float) -> float:
 
     For comparison only; the exact value is ``1 / two_bearing_tilt_stiffness(k1, k2, d)``.
     """
-    k1, k2, d = _positive("k1", k1), _positive("k2", k2), _positive("d", d)
+    k1, k2, d = _bearings(k1, k2, d)
     return 16.0 / d**2 * (1.0 / k1 + 1.0 / k2)

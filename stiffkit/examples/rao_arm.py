@@ -49,11 +49,10 @@ What Rao printed, and how it differs (see :func:`printed`):
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
+from .._checks import positive_number
 from ..core.sections import Section
-from ..errors import InputError
 
 __all__ = ["RaoArm", "exact", "printed", "urdf", "spec_toml", "stiffkit_values"]
 
@@ -86,14 +85,11 @@ class RaoArm:
     d: float = 0.1
 
     def __post_init__(self) -> None:
-        for k in ("a", "h", "E", "G", "density", "k1", "k2", "d"):
-            v = getattr(self, k)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise InputError(f"RaoArm.{k} must be a positive finite number, got {v!r}")
-        for k in ("P", "Q"):
-            v = getattr(self, k)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise InputError(f"RaoArm.{k} must be a non-negative weight in N, got {v!r}")
+        units = dict(a="m", h="m", E="Pa", G="Pa", density="kg/m³", k1="N/m", k2="N/m", d="m")
+        for k, unit in units.items():
+            positive_number(f"RaoArm.{k}", getattr(self, k), unit)
+        for k in ("P", "Q"):  # weights
+            positive_number(f"RaoArm.{k}", getattr(self, k), "N", allow_zero=True)
 
     def section(self, which: str) -> Section:
         od, wall = getattr(self, which)

@@ -99,6 +99,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import positive_number
 from ..errors import InputError
 
 __all__ = [
@@ -177,17 +178,11 @@ class RSS6:
     free_stiffness: float = 0.0
 
     def __post_init__(self) -> None:
-        for key in ("arm", "forearm", "pair_spacing", "base_offset", "diameter", "E", "G",
-                    "density"):
-            v = getattr(self, key)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
-                    math.isfinite(v) and v > 0):
-                raise InputError(f"RSS6.{key} must be a positive finite number, got {v!r}")
-        v = self.free_stiffness
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
-                math.isfinite(v) and v >= 0):
-            raise InputError(f"RSS6.free_stiffness must be a finite number >= 0 [N·m/rad], "
-                             f"got {v!r}")
+        units = dict(arm="m", forearm="m", pair_spacing="m", base_offset="m", diameter="m",
+                     E="Pa", G="Pa", density="kg/m³")
+        for key, unit in units.items():
+            positive_number(f"RSS6.{key}", getattr(self, key), unit)
+        positive_number("RSS6.free_stiffness", self.free_stiffness, "N·m/rad", allow_zero=True)
         if self.base_offset <= self.pair_spacing / 2:
             raise InputError(
                 f"RSS6.base_offset {self.base_offset!r} m must exceed half the pair spacing "

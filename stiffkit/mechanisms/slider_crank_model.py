@@ -13,21 +13,10 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import positive_number
 from ..errors import InputError
 
 __all__ = ["SliderCrank", "one_revolution"]
-
-
-def _positive(name: str, value: Any, unit: str, *, allow_zero: bool = False) -> float:
-    """``value`` as a float, checked finite and positive (or non-negative)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise InputError(f"{name} must be a real number [{unit}], got {value!r}")
-    out = float(value)
-    ok = out >= 0.0 if allow_zero else out > 0.0
-    if not math.isfinite(out) or not ok:
-        kind = "non-negative" if allow_zero else "positive"
-        raise InputError(f"{name} must be a finite {kind} number [{unit}], got {value!r}")
-    return out
 
 
 def one_revolution(step_deg: float = 1.0) -> np.ndarray:
@@ -43,7 +32,7 @@ def one_revolution(step_deg: float = 1.0) -> np.ndarray:
     ndarray
         Crank angles [rad], from 0 to 2π.
     """
-    step = _positive("step_deg", step_deg, "deg")
+    step = positive_number("step_deg", step_deg, "deg")
     n = 360.0 / step
     if abs(n - round(n)) > 1e-9 * n:
         raise InputError(f"step_deg must divide 360 evenly, got {step_deg!r}")
@@ -126,10 +115,10 @@ class SliderCrank:
     rod_com_distance: float | None = None
 
     def __post_init__(self) -> None:
-        r = _positive("crank_radius", self.crank_radius, "m")
-        l_ = _positive("rod_length", self.rod_length, "m")
-        m = _positive("rod_mass", self.rod_mass, "kg")
-        mp = _positive("piston_mass", self.piston_mass, "kg")
+        r = positive_number("crank_radius", self.crank_radius, "m")
+        l_ = positive_number("rod_length", self.rod_length, "m")
+        m = positive_number("rod_mass", self.rod_mass, "kg")
+        mp = positive_number("piston_mass", self.piston_mass, "kg")
         if not l_ > r:
             raise InputError(
                 f"rod_length ({l_!r} m) must be longer than crank_radius ({r!r} m) for the "
@@ -138,12 +127,12 @@ class SliderCrank:
         inertia = (
             m * l_**2 / 12.0
             if self.rod_inertia is None
-            else _positive("rod_inertia", self.rod_inertia, "kg·m²", allow_zero=True)
+            else positive_number("rod_inertia", self.rod_inertia, "kg·m²", allow_zero=True)
         )
         d = (
             l_ / 2.0
             if self.rod_com_distance is None
-            else _positive("rod_com_distance", self.rod_com_distance, "m", allow_zero=True)
+            else positive_number("rod_com_distance", self.rod_com_distance, "m", allow_zero=True)
         )
         if d > l_:
             raise InputError(

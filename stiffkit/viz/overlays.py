@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._arrays import readonly as _readonly
+from .._checks import positive_number
 from ..errors import InputError
 from ..indices import compliance_ellipsoid
 from .colors import map_colors
@@ -73,8 +74,7 @@ COLORS: dict[str, RGBA] = {
 
 def nice_scale(x: float) -> float:
     """The largest 1, 2 or 5 × 10^k not above ``x > 0`` (a scale easy to read and state)."""
-    if not (np.isfinite(x) and x > 0):
-        raise InputError(f"a scale must be a positive finite number, got {x!r}")
+    x = positive_number("a scale", x)
     k = math.floor(math.log10(x))
     for m in (5.0, 2.0, 1.0):
         if m * 10.0**k <= x * (1 + 1e-12):
