@@ -10,7 +10,16 @@ import pytest
 import scipy.sparse as sp
 
 from stiffkit.errors import SingularStructure
-from stiffkit.msa import Analysis, FrameElements, LoadCase, NodalLoad, Structure, Support, backends
+from stiffkit.msa import (
+    Analysis,
+    FrameElements,
+    Joint,
+    LoadCase,
+    NodalLoad,
+    Structure,
+    Support,
+    backends,
+)
 from stiffkit.msa.assembly import assemble_reduced
 from stiffkit.msa.constraints import build_dof_map
 from stiffkit.msa.ordering import band_order
@@ -185,3 +194,35 @@ def test_band_runs_on_one_blas_thread_and_restores_the_count(monkeypatch):
     Analysis(s, backend="band").solve(case)
     assert seen and set(seen) == {1}
     assert [(lib["filepath"], lib["num_threads"]) for lib in threadpool_info()] == before
+
+
+def test_band_sum_with_hinges_equals_superlu():
+    """Beams ending in hinges (revolute joints between coincident nodes, one with a spring)
+    put entries of joint clusters into the band through the rows of T: the band solve equals
+    SuperLU's on the same structure, and the band was used as allocated."""
+    s, case = _frame(10, 1, 2)
+    conn = s.elements.connectivity.copy()
+    nodes = s.nodes
+    beams_x = np.flatnonzero((nodes[conn[:, 1], 0] - nodes[conn[:, 0], 0]) > 0)[:4]
+    extra, joints = [], []
+    for k, e in enumerate(beams_x):  # each of four x beams ends in its own hinge node
+        new = len(nodes) + k
+        extra.append(nodes[conn[e, 1]])
+        joints.append(Joint(int(conn[e, 1]), new, "revolute", axis=[0, 1, 0],
+                            spring=0.0 if k % 2 else 3.0e5))  # fmt: skip
+        conn[e, 1] = new
+    el = FrameElements(conn, E=E, G=G, A=A, Iy=I, Iz=I, J=J)
+    hinged = Structure(np.vstack([nodes, extra]), el, joints=joints, supports=s.supports)
+    band = Analysis(hinged, backend="band")
+    assert band.backend == "band" and band.dofmap.clusters
+    dm = band.dofmap
+    _, b = band_order(hinged.n_nodes, band._node_edges(), dm.master // 6)
+    low, ab = assemble_reduced(hinged, dm, band=b)
+    assert ab is not None
+    np.testing.assert_allclose(_band_to_dense_lower(ab), low.toarray(), rtol=0, atol=0)
+    ref = Analysis(hinged, backend="splu").solve(case)
+    got = band.solve(case)
+    scale = np.abs(ref.displacements).max()
+    np.testing.assert_allclose(got.displacements, ref.displacements, rtol=1e-9, atol=1e-9 * scale)
+    np.testing.assert_allclose(got.joint_wrenches, ref.joint_wrenches, rtol=1e-7,
+                               atol=1e-7 * np.abs(ref.joint_wrenches).max())  # fmt: skip
