@@ -107,7 +107,7 @@ def test_two_bearing_tilt():
 
 
 def test_positive_number_checks_share_one_wording():
-    """The Python API's scalar checks (beams, bearings, the bundled examples) name the
+    """The Python API's scalar checks (beams, bearings, the bundled examples, probe loads) name the
     argument, its unit and the bad value, and refuse bools, NaN and infinities."""
     from stiffkit._checks import positive_number
     from stiffkit.examples.rao_arm import RaoArm
@@ -126,3 +126,7 @@ def test_positive_number_checks_share_one_wording():
         RSS6(diameter=float("nan"))
     with pytest.raises(InputError, match=r"beam Iy must be a finite positive number \[m⁴\]"):
         cantilever_compliance(1.0, 2e11, 8e10, 1e-4, 0.0, 1e-8, 1e-8)
+    from stiffkit.identification.design import axis_loads
+
+    with pytest.raises(InputError, match=r"force must be a finite positive number \[N\]"):
+        axis_loads(True)

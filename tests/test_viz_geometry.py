@@ -264,7 +264,7 @@ def test_automatic_exaggeration(planar):
     ov = build_overlays(planar, np.radians([90.0, -90.0]), wrench=[1.0, 0, 0, 0, 0, 0])
     tip_move = np.linalg.norm(ov.ghost.frame_placement[:3, 3] - ov.frame_placement[:3, 3])
     assert 0.02 * ov.reach < tip_move < 0.1 * ov.reach
-    with pytest.raises(InputError, match="exaggeration"):
+    with pytest.raises(InputError, match="exaggeration must be a finite positive number"):
         ghost_overlay(planar, ov.deflection, exaggeration=-1.0)
 
 

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from .._arrays import readonly as _readonly
+from .._checks import positive_number
 from ..errors import InputError
 from ..frames import LOCAL_WORLD_ALIGNED
 from ..robot import Robot
@@ -139,9 +140,7 @@ class ExperimentPlan:
 
 def axis_loads(force: float) -> np.ndarray:
     """Six wrenches: ``±force`` [N] along the world x, y and z axes, no moment; shape (6, 6)."""
-    if isinstance(force, bool) or not isinstance(force, (int, float)) or not (
-            math.isfinite(force) and force > 0):
-        raise InputError(f"force must be a positive number of newtons, got {force!r}")
+    force = positive_number("force", force, "N")
     w = np.zeros((6, 6))
     for a in range(3):
         w[2 * a, a], w[2 * a + 1, a] = force, -force

@@ -34,6 +34,7 @@ import numpy as np
 import pinocchio as pin
 
 from .._arrays import readonly as _readonly
+from .._checks import positive_number
 from ..frames import LOCAL
 from ..links import compliant_elements, element_transform
 from .overlays import COLORS, RGBA, format_number, nice_scale
@@ -201,10 +202,7 @@ def ghost_overlay(robot, deflection, *, exaggeration: float, samples: int = 9,
     samples : int
         Points per beam segment of the bent centre lines (≥ 2).
     """
-    if not (np.isfinite(exaggeration) and exaggeration > 0):
-        from ..errors import InputError
-
-        raise InputError(f"exaggeration must be a positive factor, got {exaggeration!r}")
+    exaggeration = positive_number("exaggeration", exaggeration)
     defs = element_deformations(robot, deflection)
     qg, G, links = deflected_kinematics(robot, deflection.q, deflection.joint_deflection, defs,
                                         exaggeration)
