@@ -89,6 +89,8 @@ _FLAT_UPPER = 12 * _IU + _JU
 class _Coo:
     """Collects the lower-triangle triplets of :func:`assemble_reduced` for one COO → CSC."""
 
+    chunk = ASSEMBLY_CHUNK
+
     def __init__(self, n: int, itype):
         self.n, self.itype = n, itype
         self.rows, self.cols, self.vals = [], [], []
@@ -198,17 +200,15 @@ def assemble_reduced(
         With ``band``: ``ab[i - j, j] = K_r[i, j]`` for ``0 <= i - j <= band``.
     """
     n = dofmap.n_reduced
-    sink = _BandSum(n, band) if band is not None else None
     itype = np.int32 if 6 * structure.n_nodes < 2**31 - 1 else np.int64
-    coo = _Coo(n, itype)
-    out = coo if sink is None else sink
+    out = _BandSum(n, band) if band is not None else _Coo(n, itype)
     plain = dofmap.plain.astype(itype)
     red = plain[element_dofs(structure.elements.connectivity)]
     clean = (red >= 0).all(axis=1)
     # the elements off supports and joint clusters, a chunk at a time (the 78 entries on and
     # above the diagonal of a chunk's element matrices, then only the triplets are kept)
     index = np.flatnonzero(clean)
-    chunk = ASSEMBLY_CHUNK if sink is None else sink.chunk
+    chunk = out.chunk
     table = coefficients(structure) if k_elements is None else None
     for a in range(0, index.size, chunk):
         part = index[a:a + chunk]
@@ -235,13 +235,13 @@ def assemble_reduced(
             er, ec, ev = _expand(rows[slow], cols[slow], vals[slow], dofmap.T)
             keep = er >= ec
             out.add(ec[keep].astype(itype), er[keep].astype(itype), ev[keep])
-    if sink is not None:
-        if sink.fits:
-            return sink.lower(), sink.ab
-        del sink  # too narrow: assemble again through COO (rare: rigid links far apart)
-        return assemble_reduced(structure, dofmap, k_elements, lower=True), None
-    low = coo.lower()
-    return low if lower else symmetric_from_lower(low)
+    if band is None:
+        low = out.lower()
+        return low if lower else symmetric_from_lower(low)
+    if out.fits:
+        return out.lower(), out.ab
+    del out  # too narrow: assemble again through COO (rare: rigid links far apart)
+    return assemble_reduced(structure, dofmap, k_elements, lower=True), None
 
 
 def symmetric_from_lower(low: sp.csc_matrix) -> sp.csc_matrix:
