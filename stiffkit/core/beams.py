@@ -55,10 +55,9 @@ def cantilever_compliance(
     ndarray (6, 6)
         [m/N, m/(N·m); rad/N, rad/(N·m)].
     """
-    units = dict(length="m", E="Pa", G="Pa", A="m²", Iy="m⁴", Iz="m⁴", J="m⁴")
-    values = dict(length=length, E=E, G=G, A=A, Iy=Iy, Iz=Iz, J=J)
-    for k, v in values.items():
-        positive_number(f"beam {k}", v, units[k])
+    for k, v, unit in (("length", length, "m"), ("E", E, "Pa"), ("G", G, "Pa"), ("A", A, "m²"),
+                       ("Iy", Iy, "m⁴"), ("Iz", Iz, "m⁴"), ("J", J, "m⁴")):
+        positive_number(f"beam {k}", v, unit)
     L = float(length)
     C = np.zeros((6, 6))
     C[0, 0] = L / (E * A)
