@@ -41,7 +41,7 @@ from .identification import (
 from .results import CartesianStiffness, Deflection
 from .robot import Joint, Robot, load_robot
 from .sources import bundled_models, example_robot_names
-from .spec import Closure, JointSpec, LinkSpec, StiffnessSpec, load_spec
+from .spec import Closure, JointSpec, LinkMatrix, LinkSpec, StiffnessSpec, load_spec
 from .state import KinematicState
 from .stiffness import cartesian_compliance, cartesian_stiffness, deflection
 
@@ -60,6 +60,7 @@ __all__ = [
     "StiffnessSpec",
     "JointSpec",
     "LinkSpec",
+    "LinkMatrix",
     "Closure",
     "load_spec",
     "bundled_models",

@@ -152,7 +152,7 @@ def _stiffness(args) -> int:
     if args.q_deg is not None and robot.nq != robot.nv and q.size == robot.nq:
         raise InputError("--q-deg takes one angle per joint (nv values), not cos/sin pairs")
     rf = _REFERENCE[args.reference_frame]
-    kwargs = dict(frame=args.frame, method=args.method, reference_frame=rf)
+    kwargs = dict(frame=args.frame, method=args.method, reference_frame=rf, mesh=args.mesh)
     if args.wrench is not None or args.gravity:
         wrench = None if args.wrench is None else _floats(args.wrench, "--wrench")
         d = api.deflection(robot, q, wrench, gravity=args.gravity, loaded=args.loaded, **kwargs)
@@ -163,6 +163,16 @@ def _stiffness(args) -> int:
         d = None
         result = api.cartesian_stiffness(robot, q, **kwargs)
         out = result.to_dict()
+    if "mesh" in result.details:
+        out["mesh"] = result.details["mesh"]
+    loads = None
+    if result.method == "components" and d is not None and not d.gravity:
+        from .methods.components import component_loads
+
+        loads = component_loads(d)
+        out["components"] = {n: {"wrench": w.tolist(), "displacement": x.tolist()} for n, w, x
+                             in zip(loads.names, loads.wrenches, loads.displacements,
+                                    strict=True)}
     budget = None
     if args.budget:
         from .budget import compliance_budget
@@ -177,6 +187,9 @@ def _stiffness(args) -> int:
     print("q = [" + ", ".join(f"{v:.6g}" for v in result.q) + "] rad/m  ("
           + ", ".join(f"{np.degrees(v):.4g}°" for v in result.q) + ")")
     print(f"rank of C: {result.rank}")
+    if "mesh" in result.details:
+        print("msa mesh: " + (", ".join(f"{k} {v}" for k, v in result.details["mesh"].items())
+                              or "no beams") + " frame element(s) per beam span")
     if args.loaded:
         eq = result.details["equilibrium"]
         print(f"loaded mode (dead load): {eq.iterations} Newton iterations, {eq.load_steps} load "
@@ -199,6 +212,9 @@ def _stiffness(args) -> int:
         units = ["m", "m", "m", "rad", "rad", "rad"]
         print("  " + "  ".join(f"{lab} = {v:.6g} {u}"
                                for lab, v, u in zip(_LABELS, d.displacement, units, strict=True)))
+    if loads is not None:
+        print("wrench each component carries (its frame) and its part of the deflection:")
+        print(loads.table())
     if budget is not None:
         print(budget.table())
     return 0
@@ -272,6 +288,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--gravity", choices=("lumped", "distributed"), help="add self-weight")
     s.add_argument("--loaded", action="store_true", help="loaded mode (nonlinear equilibrium)")
     s.add_argument("--reference-frame", choices=tuple(_REFERENCE), default="world-aligned")
+    s.add_argument("--mesh", type=int, metavar="N",
+                   help="method msa: frame elements per beam span (FEA-style meshing)")
     s.add_argument("--budget", action="store_true",
                    help="share of each joint, bearing and link in the compliance (and deflection)")
     s.add_argument("--json", action="store_true", help="print one JSON object")

@@ -33,6 +33,7 @@ import pinocchio as pin
 
 from .core.beams import beam_frame_rotation, cantilever_compliance
 from .errors import SpecError
+from .link_matrix import matrix_element, matrix_links
 from .robot import Robot
 
 __all__ = ["Element", "compliant_elements", "centre_line", "primary_link_frame",
@@ -50,7 +51,8 @@ class Element:
     name : str
         ``"link <link>[<segment>]"`` or ``"bearing <joint>"``.
     kind : str
-        ``"link"`` or ``"bearing"``.
+        ``"link"`` (a beam segment), ``"bearing"`` or ``"matrix"`` (a link's 6x6 from CAD/FEA,
+        :mod:`stiffkit.link_matrix`; ``start`` is its clamp, E its loaded frame).
     owner : str
         The link or joint it belongs to.
     joint_id : int
@@ -293,6 +295,9 @@ def compliant_elements(robot: Robot, frame: str, split_at_masses: bool = False
                          if j == jid and Y.mass > 0.0)
         for link in links_here:
             out.extend(_segments(robot, link, jid, target, cuts))
+        if jid in matrix_links(robot):  # a 6x6 from CAD/FEA (stiffkit.link_matrix)
+            e = matrix_element(robot, matrix_links(robot)[jid], target)
+            out.extend(() if e is None else (e,))
     return tuple(out)
 
 

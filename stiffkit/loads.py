@@ -221,10 +221,13 @@ def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, 
     if not links:
         return LoadResponse(dx, tau, dq, contributions)
     for e in compliant_elements(robot, frame):
-        if e.kind != "bearing":
+        if e.kind not in ("bearing", "matrix"):
             continue
         oMe = world.oMi[e.joint_id] * e.placement
-        w = world.wrench_beyond_joint(e.joint_id, oMe.translation)
+        if e.kind == "matrix":
+            w = _matrix_wrench(robot, world, e, oMe.translation)
+        else:
+            w = world.wrench_beyond_joint(e.joint_id, oMe.translation)
         R = oMe.rotation
         u = e.compliance @ np.concatenate([R.T @ w[:3], R.T @ w[3:]])
         contributions[e.name] = _carry(R, oMe.translation, p_tip, u)
@@ -236,6 +239,24 @@ def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, 
             target = world.oMi[path[k + 1]].translation if k + 1 < len(path) else p_tip
             dx = dx + _link_pieces(robot, beams[jid], jid, world, target, p_tip, contributions)
     return LoadResponse(dx, tau, dq, contributions)
+
+
+def _matrix_wrench(robot: Robot, world: _World, e, o: np.ndarray) -> np.ndarray:
+    """Wrench about ``o`` of the loads that a matrix link's loaded end carries: those on its
+    body and beyond its child joints that move with that end (:mod:`stiffkit.link_matrix`)."""
+    from .link_matrix import rides_on_loaded_end
+
+    jid, oMi = e.joint_id, world.oMi[e.joint_id]
+    end = np.asarray(e.placement.translation)
+    w = np.zeros(6)
+    for j, p, F, M in world.resultants():
+        if j == jid and rides_on_loaded_end(e.start, end, oMi.actInv(p)):
+            w += _wrench_about(F, M, p, o)
+    for c in range(1, robot.model.njoints):
+        if robot.model.parents[c] == jid and rides_on_loaded_end(
+                e.start, end, np.asarray(robot.model.jointPlacements[c].translation)):
+            w += world.wrench_beyond_joint(c, o)
+    return w
 
 
 def _carry(R: np.ndarray, origin: np.ndarray, p_tip: np.ndarray, u: np.ndarray) -> np.ndarray:

@@ -406,6 +406,9 @@ def _check_spec_names(robot: Robot, spec: StiffnessSpec) -> None:
         )
     for name in spec.links:
         robot.link_frame_id(name)
+    from .link_matrix import check as check_link_matrices
+
+    check_link_matrices(robot)
     for closure in spec.closures:
         robot.frame_id(closure.frame_a)
         robot.frame_id(closure.frame_b)

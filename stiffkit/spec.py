@@ -19,6 +19,14 @@ A spec is a TOML file, by default ``<robot>.stiffness.toml`` next to the URDF::
     points = [[0, 0, 0], [0, 0.14, 0], [0, 0.14, 0.425]]   # beam polyline in the link frame [m]
     y_axis = [1, 0, 0]              # optional: where the section's local y axis points
     shear = false                   # optional: add the Timoshenko shear term
+    mesh = 1                        # optional: msa elements per beam span (FEA-style meshing)
+
+    [links.forearm.matrix]          # instead of a section: a 6x6 from CAD/FEA
+    compliance = [[...], ...]       # or stiffness = [[...], ...]; see stiffkit.link_matrix
+    clamped = "forearm"             # where the link was held (default: the link frame)
+    loaded = "wrist_flange"         # where the loads were applied
+    expressed_in = "wrist_flange"   # origin and axes of the matrix (default: loaded)
+    units = "mm-N"                  # m-N (default), mm-N, m-kN, mm-kN; angles rad
 
     [tip]
     frame = "tool0"                 # default frame for results
@@ -47,10 +55,12 @@ import numpy as np
 from .core.materials import BUILTIN_MATERIALS, Material
 from .core.sections import Section
 from .errors import SpecError
+from .link_matrix import LinkMatrix
 
 __all__ = [
     "JointSpec",
     "LinkSpec",
+    "LinkMatrix",
     "Closure",
     "StiffnessSpec",
     "load_spec",
@@ -60,7 +70,7 @@ __all__ = [
 
 CLOSURE_TYPES = ("weld", "revolute", "spherical")
 _JOINT_KEYS = ("stiffness", "tilt", "radial", "axial")
-_LINK_KEYS = ("material", "section", "points", "y_axis", "shear")
+_LINK_KEYS = ("material", "section", "points", "y_axis", "shear", "matrix", "mesh")
 _TOP_KEYS = ("materials", "joints", "links", "tip", "closures")
 
 
@@ -177,6 +187,12 @@ class LinkSpec:
         axis most normal to the beam.
     shear : bool
         Add the Timoshenko shear term (for stubby links).
+    matrix : LinkMatrix or None
+        The link's 6x6 compliance from CAD/FEA instead of a section
+        (:mod:`stiffkit.link_matrix`); excludes ``section``, ``points``, ``y_axis``, ``shear``.
+    mesh : int
+        Method ``msa``: frame elements per straight span of the beam (FEA-style meshing;
+        ``mesh=`` of :func:`stiffkit.cartesian_stiffness` overrides it for every link).
     """
 
     name: str
@@ -185,6 +201,8 @@ class LinkSpec:
     points: np.ndarray | None = None
     y_axis: np.ndarray | None = None
     shear: bool = False
+    matrix: LinkMatrix | None = None
+    mesh: int = 1
 
     def __post_init__(self) -> None:
         where = f"links.{self.name}"
@@ -220,11 +238,22 @@ class LinkSpec:
             object.__setattr__(self, "y_axis", y)
         if not isinstance(self.shear, bool):
             raise SpecError(f"{where}.shear: expected true or false, got {self.shear!r}")
+        if self.matrix is not None:
+            if not isinstance(self.matrix, LinkMatrix):
+                raise SpecError(f"{where}.matrix: expected a LinkMatrix, got {self.matrix!r}")
+            beam = [k for k in ("section", "points", "y_axis") if getattr(self, k) is not None]
+            beam += ["shear"] if self.shear else []
+            if beam:
+                raise SpecError(f"{where}: give either a matrix (a 6x6 from CAD/FEA) or a beam "
+                                f"({', '.join(beam)}), not both")
+        if isinstance(self.mesh, bool) or not isinstance(self.mesh, int) or self.mesh < 1:
+            raise SpecError(f"{where}.mesh: expected a positive integer (msa elements per beam "
+                            f"span), got {self.mesh!r}")
 
     @property
     def rigid(self) -> bool:
-        """True when the link has no section (no beam compliance)."""
-        return self.section is None
+        """True when the link has neither a section nor a matrix (no compliance)."""
+        return self.section is None and self.matrix is None
 
     @classmethod
     def from_dict(cls, name: str, table: Any, materials: dict[str, Material]) -> LinkSpec:
@@ -236,6 +265,8 @@ class LinkSpec:
                 f"{where}.material: unknown material {mat_name!r}; defined materials are "
                 + ", ".join(sorted(materials))
             )
+        if "matrix" in table:
+            table["matrix"] = LinkMatrix.from_dict(name, table["matrix"])
         section = table.pop("section", None)
         if section is not None and not (isinstance(section, str) and section.lower() == "inf"):
             section = Section.from_dict(section, where=f"{where}.section")
@@ -253,6 +284,10 @@ class LinkSpec:
             out["y_axis"] = self.y_axis.tolist()
         if self.shear:
             out["shear"] = True
+        if self.matrix is not None:
+            out["matrix"] = self.matrix.to_dict()
+        if self.mesh != 1:
+            out["mesh"] = self.mesh
         return out
 
 

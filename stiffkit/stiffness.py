@@ -36,12 +36,26 @@ def _method(method: str):
     raise InputError(f"unknown method {method!r}; valid methods are {', '.join(METHOD_NAMES)}")
 
 
-def _compute(robot: Robot, q, frame, method, reference_frame):
+def _mesh_option(method: str, mesh) -> dict:
+    """``{"mesh": n}`` for method ``msa`` (checked a positive integer), ``{}`` when not given."""
+    if mesh is None:
+        return {}
+    if method != "msa":
+        raise InputError(f"mesh (frame elements per beam span) applies to method 'msa', not "
+                         f"{method!r}")
+    if isinstance(mesh, bool) or not isinstance(mesh, (int, np.integer)) or mesh < 1:
+        raise InputError(f"mesh must be a positive integer (msa elements per beam span), got "
+                         f"{mesh!r}")
+    return {"mesh": int(mesh)}
+
+
+def _compute(robot: Robot, q, frame, method, reference_frame, mesh=None):
     if not isinstance(robot, Robot):
         raise InputError(
             f"expected a Robot from stiffkit.load_robot, got {type(robot).__name__}"
         )
     fn = _method(method)
+    options = _mesh_option(method, mesh)
     if method != "msa" and robot.spec is not None and robot.spec.closures:
         warnings.warn(
             f"robot {robot.name!r} has {len(robot.spec.closures)} loop closure(s) in its spec; "
@@ -51,7 +65,7 @@ def _compute(robot: Robot, q, frame, method, reference_frame):
     frame = robot.tip_frame if frame is None else frame
     robot.frame_id(frame)
     state = KinematicState(robot, q)
-    C, c, J, details = fn(robot, state, frame, rf)
+    C, c, J, details = fn(robot, state, frame, rf, **options)
     details["_state"] = state
     details = dict(details, joint_compliance=c, jacobian=J, joint_names=robot.joint_names)
     result = CartesianStiffness(
@@ -69,7 +83,7 @@ def _compute(robot: Robot, q, frame, method, reference_frame):
 
 def cartesian_stiffness(
     robot: Robot, q, *, frame: str | None = None, method: str = "joints",
-    reference_frame=LOCAL_WORLD_ALIGNED,
+    reference_frame=LOCAL_WORLD_ALIGNED, mesh: int | None = None,
 ) -> CartesianStiffness:
     r"""Cartesian compliance ``C`` and stiffness ``K = C⁻¹`` of ``frame`` at ``q``.
 
@@ -81,12 +95,18 @@ def cartesian_stiffness(
         Configuration [rad or m] (``nv`` angles are accepted when ``nq != nv``).
     frame : str, optional
         Result frame; defaults to the spec's tip frame.
-    method : {"joints", "vjm"}
+    method : {"joints", "vjm", "msa", "components"}
         ``joints``: :math:`C = J K_\theta^{-1} J^T` (joint springs, rigid links);
         ``vjm``: plus link beams and joint bearings,
-        :math:`C = J K_\theta^{-1} J^T + \sum_e X_e C_e X_e^T` (:mod:`stiffkit.links`).
+        :math:`C = J K_\theta^{-1} J^T + \sum_e X_e C_e X_e^T` (:mod:`stiffkit.links`);
+        ``msa``: the robot as a frame structure (:mod:`stiffkit.methods.msa`);
+        ``components``: :math:`C = D B A` (:mod:`stiffkit.methods.components`).
     reference_frame : "LOCAL_WORLD_ALIGNED" or "LOCAL"
         Axes of the result (origin at ``frame`` in both cases).
+    mesh : int, optional
+        Method ``msa``: frame elements per beam span for every link (FEA-style meshing;
+        default: each link's spec ``mesh``, 1 if not given); ``details["mesh"]`` says what was
+        used.
 
     Returns
     -------
@@ -102,7 +122,7 @@ def cartesian_stiffness(
     >>> r.rank, round(r.compliance[0, 0] * 1e3, 6)   # δx per N [mm/N]
     (2, 0.09)
     """
-    return _compute(robot, q, frame, method, reference_frame)[0]
+    return _compute(robot, q, frame, method, reference_frame, mesh)[0]
 
 
 def cartesian_compliance(robot: Robot, q, **kwargs) -> CartesianStiffness:
@@ -113,6 +133,7 @@ def cartesian_compliance(robot: Robot, q, **kwargs) -> CartesianStiffness:
 def deflection(
     robot: Robot, q, wrench=None, *, frame: str | None = None, method: str = "joints",
     reference_frame=LOCAL_WORLD_ALIGNED, gravity: str | None = None, loaded: bool = False,
+    mesh: int | None = None,
 ) -> Deflection:
     r"""Small compliant displacement of ``frame`` under a wrench and/or self-weight.
 
@@ -142,17 +163,18 @@ def deflection(
         ``δq = K_θ⁻¹ τ``. For a wrench alone, energy balance holds: ``δxᵀ w = δqᵀ τ``.
     """
     if loaded:
+        _mesh_option(method, mesh)
         return _loaded(robot, q, wrench, frame, method, reference_frame, gravity)
     if wrench is None and gravity is None:
         raise InputError("give a wrench, gravity='lumped' or 'distributed', or both")
     w = np.zeros(6) if wrench is None else as_wrench(wrench)
-    result, c, J = _compute(robot, q, frame, method, reference_frame)
+    result, c, J = _compute(robot, q, frame, method, reference_frame, mesh)
     if gravity is None and method != "msa":
         tau = J.T @ w
         dq = c * tau
         dx = result.compliance @ w
     else:
-        dx, tau, dq = _with_gravity(robot, result, c, w, gravity)
+        dx, tau, dq = _with_gravity(robot, result, c, w, gravity, mesh)
     if not np.all(np.isfinite(dx)):  # pragma: no cover - inputs are checked finite
         raise InputError("the deflection is not finite; check the spec values")
     return Deflection(dx, w, result, tau, dq, gravity)
@@ -173,7 +195,7 @@ def _loaded(robot, q, wrench, frame, method, reference_frame, gravity) -> Deflec
     return eq.to_deflection()
 
 
-def _with_gravity(robot: Robot, result: CartesianStiffness, c, w, gravity: str):
+def _with_gravity(robot: Robot, result: CartesianStiffness, c, w, gravity: str, mesh=None):
     from .loads import PointLoad, gravity_loads, load_response
 
     state = result.details["_state"]
@@ -189,7 +211,8 @@ def _with_gravity(robot: Robot, result: CartesianStiffness, c, w, gravity: str):
     if result.method == "msa":
         from .methods.msa import msa_load_response
 
-        dx, tau, dq = msa_load_response(robot, state, result.frame, points, lines)
+        dx, tau, dq = msa_load_response(robot, state, result.frame, points, lines,
+                                        mesh=mesh)
         return T.T @ dx, tau, dq
     resp = load_response(robot, state, result.frame, points, lines, c,
                          links=result.method != "joints")

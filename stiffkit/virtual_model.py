@@ -45,6 +45,7 @@ import pinocchio as pin
 from ._arrays import readonly as _readonly
 from .errors import InputError, NotImplementedMethod, SpecError
 from .frames import as_reference_frame, to_pinocchio
+from .link_matrix import rides_on_loaded_end
 from .links import Element, compliant_elements, link_inertias
 from .methods.joints import joint_compliances
 from .robot import Robot
@@ -215,7 +216,11 @@ def _kept(element: Element) -> tuple[tuple[int, ...], np.ndarray]:
 
 def _segments_before(segments: list[Element], point: np.ndarray) -> int:
     """How many of a joint's beam segments (in order) end before ``point``'s nearest point on
-    the centre line (the rule of :mod:`stiffkit.links`)."""
+    the centre line (the rule of :mod:`stiffkit.links`; a matrix link's rule of
+    :mod:`stiffkit.link_matrix`)."""
+    if segments and segments[0].kind == "matrix":
+        e = segments[0]
+        return int(rides_on_loaded_end(e.start, np.asarray(e.placement.translation), point))
     best, s_best, t_best = np.inf, 0, 0.0
     for s, e in enumerate(segments):
         a, b = e.start, np.asarray(e.placement.translation)

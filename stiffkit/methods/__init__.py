@@ -6,10 +6,12 @@ details)``; :data:`METHODS` maps the public names to them.
 
 from __future__ import annotations
 
+from .components import components_compliance
 from .joints import joints_compliance
 from .msa import msa_compliance
 from .vjm import vjm_compliance
 
-METHODS = {"joints": joints_compliance, "vjm": vjm_compliance, "msa": msa_compliance}
+METHODS = {"joints": joints_compliance, "vjm": vjm_compliance, "msa": msa_compliance,
+           "components": components_compliance}
 #: Methods specified but not implemented yet (their issues add them to METHODS).
 PLANNED: tuple[str, ...] = ()

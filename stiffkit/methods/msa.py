@@ -13,7 +13,11 @@ The structure is built from the same description as ``vjm`` (:mod:`stiffkit.link
   the nearest point of its centre line (or to the body's root node when it has no beam);
 - spec ``closures`` become joint elements between their two frames' nodes (weld, revolute
   about the axis given in ``frame_a``, spherical), which is what lets ``msa`` solve closed
-  loops (parallel robots) that the Jacobian methods cannot.
+  loops (parallel robots) that the Jacobian methods cannot;
+- a link given by a 6x6 matrix (:mod:`stiffkit.link_matrix`) is a weld with that stiffness
+  between the body and a node at its loaded frame, which carries what moves with that end;
+- ``mesh`` (or the spec's per-link ``mesh``) cuts every beam span into that many elements
+  (:func:`stiffkit.msa.subdivide`), FEA style; the result's ``details["mesh"]`` says how many.
 
 The 6x6 compliance at the result frame is condensed from six unit load cases on one
 factorisation (world-aligned axes; ``LOCAL`` is rotated). For a serial chain it equals ``vjm``
@@ -22,7 +26,7 @@ to round-off (a test, not a hope).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -53,6 +57,8 @@ class RobotStructure:
         Beam element indices of each link (for line loads).
     joint_elements : dict of str to int
         Index of each robot joint's joint element in ``structure.joints``.
+    mesh : dict of str to int
+        Elements per beam span of each beam link.
     """
 
     structure: object
@@ -60,6 +66,7 @@ class RobotStructure:
     load_nodes: tuple
     line_elements: dict
     joint_elements: dict
+    mesh: dict = field(default_factory=dict)
 
 
 class _Builder:
@@ -136,6 +143,40 @@ class _Body:
         return out
 
 
+class _MatrixBody:
+    """A body whose link is a 6x6 matrix: a node at the loaded frame E, welded to the body
+    with the matrix's stiffness, carries what moves with the loaded end."""
+
+    def __init__(self, b: _Builder, root: int, robot: Robot, link: str, oMj):
+        from .. import msa
+        from ..link_matrix import resolve
+
+        _, self.start, E, C = resolve(robot, link)
+        self.b, self.root, self.oMj, self.elements = b, root, oMj, []
+        self.end = np.array(E.translation)
+        oME = oMj * E
+        fixed = b.node(oME.translation)
+        b.rigid.append((root, fixed))
+        self.end_node = b.node(oME.translation)
+        K = np.linalg.inv(C)
+        b.joints.append(msa.Joint(fixed, self.end_node, "weld", frame=oME.rotation,
+                                  stiffness_matrix=0.5 * (K + K.T)))
+
+    def attach_points(self, points: list[np.ndarray], anchors=None) -> list[int]:
+        from ..link_matrix import rides_on_loaded_end
+
+        b, out = self.b, []
+        for p, anchor in zip(points, points if anchors is None else anchors, strict=True):
+            loaded = rides_on_loaded_end(self.start, self.end, self.oMj.actInv(anchor))
+            master = self.end_node if loaded else self.root
+            if np.linalg.norm(p - b.nodes[master]) <= _TOL:
+                out.append(master)
+            else:
+                out.append(b.node(p))
+                b.rigid.append((master, out[-1]))
+        return out
+
+
 def _nearest(pts, arcs, p) -> tuple[float, np.ndarray]:
     best = (np.inf, 0.0, pts[0])
     for k in range(len(pts) - 1):
@@ -162,9 +203,11 @@ def _reference(direction, y_axis) -> np.ndarray:
 
 
 def build_structure(robot: Robot, state: KinematicState, frame: str, point_loads=(),
-                    line_loads=()) -> RobotStructure:
-    """The frame structure of ``robot`` at ``state.q`` (module docstring)."""
+                    line_loads=(), *, mesh: int | None = None) -> RobotStructure:
+    """The frame structure of ``robot`` at ``state.q`` (module docstring); ``mesh``: elements
+    per beam span for every link (default: each link's spec ``mesh``, 1 if not given)."""
     from .. import msa
+    from ..link_matrix import matrix_links
     from ..loads import _beam_links
 
     model = robot.model
@@ -215,6 +258,8 @@ def build_structure(robot: Robot, state: KinematicState, frame: str, point_loads
                 lf = model.frames[robot.link_frame_id(link)].placement.rotation
                 y = oMi[j].rotation @ (lf @ ls.y_axis)
             body = _Body(b, roots[j], line, ls.section, ls.material, y)
+        elif j in matrix_links(robot):
+            body = _MatrixBody(b, roots[j], robot, matrix_links(robot)[j], oMi[j])
         else:
             body = _Body(b, roots[j], None)
         items = riders[j]
@@ -258,7 +303,17 @@ def build_structure(robot: Robot, state: KinematicState, frame: str, point_loads
         np.array(b.nodes), elements, joints=tuple(b.joints),
         supports=(msa.Support(ground),), rigid_links=tuple(b.rigid),
     )
-    return RobotStructure(structure, tip, tuple(load_nodes), line_elements, joint_elements)
+    counts = {link: robot.spec.links[link].mesh if mesh is None else mesh
+              for link in line_elements}
+    if any(n > 1 for n in counts.values()):
+        pieces = np.ones(structure.n_elements, dtype=np.int64)
+        for link, idx in line_elements.items():
+            pieces[idx] = counts[link]
+        structure, emap = msa.subdivide(structure, pieces)
+        line_elements = {link: np.concatenate([emap[e] for e in idx]).astype(int)
+                         for link, idx in line_elements.items()}
+    return RobotStructure(structure, tip, tuple(load_nodes), line_elements, joint_elements,
+                          counts)
 
 
 def _joint_element(robot: Robot, j: int, a: int, bnode: int, oMj, c):
@@ -281,11 +336,13 @@ def _joint_element(robot: Robot, j: int, a: int, bnode: int, oMj, c):
                      translational=[radial, radial, axial], rotational=[tilt, tilt, np.inf])
 
 
-def msa_compliance(robot: Robot, state: KinematicState, frame: str, reference_frame: str):
-    """6x6 compliance at ``frame`` by MSA; returns (C, c, J, details)."""
+def msa_compliance(robot: Robot, state: KinematicState, frame: str, reference_frame: str, *,
+                   mesh: int | None = None):
+    """6x6 compliance at ``frame`` by MSA; returns (C, c, J, details). ``details["mesh"]``:
+    elements per beam span of each beam link; ``details["structure"]``: the structure."""
     from .. import msa
 
-    rs = build_structure(robot, state, frame)
+    rs = build_structure(robot, state, frame, mesh=mesh)
     C = np.array(msa.Analysis(rs.structure).node_compliance(rs.tip))
     if reference_frame == LOCAL:
         R = state.frame_placement(frame).rotation
@@ -293,11 +350,11 @@ def msa_compliance(robot: Robot, state: KinematicState, frame: str, reference_fr
         C = T.T @ C @ T
     c = joint_compliances(robot, allow_free=True)
     J = state.frame_jacobian(frame, reference_frame)
-    return 0.5 * (C + C.T), c, J, {"structure": rs}
+    return 0.5 * (C + C.T), c, J, {"structure": rs, "mesh": dict(rs.mesh)}
 
 
 def msa_load_response(robot: Robot, state: KinematicState, frame: str, point_loads,
-                      line_loads):
+                      line_loads, *, mesh: int | None = None):
     """Deflection of ``frame`` under loads by MSA: (displacement [m, rad] world axes,
     joint torques τ [N·m or N], joint deflections δq [rad or m]).
 
@@ -306,7 +363,7 @@ def msa_load_response(robot: Robot, state: KinematicState, frame: str, point_loa
     """
     from .. import msa
 
-    rs = build_structure(robot, state, frame, point_loads, line_loads)
+    rs = build_structure(robot, state, frame, point_loads, line_loads, mesh=mesh)
     nodal = [msa.NodalLoad(n, pl.wrench) for n, pl in zip(rs.load_nodes, point_loads,
                                                           strict=True)]
     uniform = [msa.UniformLoad(rs.line_elements[ll.link], ll.force) for ll in line_loads

@@ -14,6 +14,8 @@ eqs. 29–33). Units are SI (m, rad, N, N·m, Pa); every node has six DOFs
   ``solve`` / ``solve_many`` give :class:`StaticResult`; ``node_compliance(node)`` gives the
   6×6 compliance at a node. A mechanism raises :class:`~stiffkit.errors.SingularStructure`
   naming the free DOFs.
+* :func:`subdivide` meshes every beam into N elements (FEA style); :func:`element_shape`
+  interpolates an element between its nodes (:mod:`stiffkit.msa.mesh`).
 
 Example — the planar 2R arm of Gonçalves et al. (2016) at θ = (90°, −90°)::
 
@@ -37,6 +39,7 @@ from .dofs import DOF_NAMES, dof_label
 from .elements import FrameElements
 from .joints import JOINT_KINDS, Joint, frame_from_axis
 from .loads import LoadCase, NodalLoad, UniformLoad
+from .mesh import element_shape, subdivide
 from .results import StaticResult
 from .solver import available_backends
 from .structure import Structure, Support
@@ -55,6 +58,8 @@ __all__ = [
     "UniformLoad",
     "available_backends",
     "dof_label",
+    "element_shape",
     "frame_from_axis",
     "solve",
+    "subdivide",
 ]

@@ -216,12 +216,11 @@ class Analysis:
         wrenches = np.zeros((len(st.joints), 6))
         for j, joint in enumerate(st.joints):
             t = joint.transform
-            k = joint.local_stiffness
-            elastic = np.isfinite(k) & (k > 0)
-            if elastic.any():
+            k = joint.elastic_matrix
+            if k.any():
                 a, b = 6 * joint.node_a, 6 * joint.node_b
                 delta = t.T @ (u[b : b + 6] - u[a : a + 6])
-                force_b = -np.where(elastic, k, 0.0) * delta
+                force_b = -k @ delta
                 wrenches[j] = force_b
                 r[b : b + 6] -= t @ force_b
                 r[a : a + 6] += t @ force_b

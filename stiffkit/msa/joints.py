@@ -9,7 +9,9 @@ of node ``b`` with respect to node ``a``,
 
 Each direction is *rigid* (stiffness ``inf``: an exact constraint :math:`\Delta_i = 0`, never a
 penalty spring), *elastic* (finite stiffness :math:`k_i > 0`: a spring, Gonçalves et al. 2016
-eq. 29, :math:`K_{joint} = [K_c, -K_c; -K_c, K_c]`) or *free* (stiffness 0).
+eq. 29, :math:`K_{joint} = [K_c, -K_c; -K_c, K_c]`) or *free* (stiffness 0). A weld may instead
+couple all six directions through one full 6×6 ``stiffness_matrix`` (a link compliance from
+CAD/FEA, :mod:`stiffkit.link_matrix`).
 """
 
 from __future__ import annotations
@@ -95,6 +97,10 @@ class Joint:
     frame : (3, 3) array, optional
         Local joint frame (columns = local axes in global coordinates). Default: from
         ``axis``, else the global axes.
+    stiffness_matrix : (6, 6) array, optional
+        A weld only: symmetric positive definite stiffness [N/m, N/rad; N·m/m, N·m/rad] of the
+        six local directions together (couplings included), in place of ``translational`` and
+        ``rotational``.
 
     Examples
     --------
@@ -110,6 +116,7 @@ class Joint:
     translational: float | np.ndarray = field(default=np.inf, kw_only=True)
     rotational: float | np.ndarray = field(default=np.inf, kw_only=True)
     frame: np.ndarray | None = field(default=None, kw_only=True)
+    stiffness_matrix: np.ndarray | None = field(default=None, kw_only=True)
 
     def __post_init__(self) -> None:
         for name in ("node_a", "node_b"):
@@ -155,6 +162,28 @@ class Joint:
         spring = np.broadcast_to(spring, (len(released),)).copy()
         spring.setflags(write=False)
         object.__setattr__(self, "spring", spring)
+        if self.stiffness_matrix is not None:
+            self._check_matrix()
+
+    def _check_matrix(self) -> None:
+        K = np.array(self.stiffness_matrix, dtype=float)
+        if self.kind != "weld" or np.isfinite(np.concatenate([self.translational,
+                                                             self.rotational])).any():
+            raise InputError("Joint.stiffness_matrix couples all six directions of a weld; give "
+                             "kind='weld' without translational=/rotational=")
+        if K.shape != (6, 6) or not np.all(np.isfinite(K)):
+            raise InputError(f"Joint.stiffness_matrix must be a finite 6x6 array, got shape "
+                             f"{K.shape}")
+        scale = float(np.abs(K).max())
+        if scale == 0 or np.abs(K - K.T).max() > 1e-9 * scale:
+            raise InputError("Joint.stiffness_matrix must be symmetric and non-zero")
+        K = 0.5 * (K + K.T)
+        try:
+            np.linalg.cholesky(K)
+        except np.linalg.LinAlgError:
+            raise InputError("Joint.stiffness_matrix must be positive definite") from None
+        K.setflags(write=False)
+        object.__setattr__(self, "stiffness_matrix", K)
 
     def _resolve_frame(self) -> np.ndarray:
         frame = None
@@ -185,10 +214,22 @@ class Joint:
 
     @property
     def local_stiffness(self) -> np.ndarray:
-        """Stiffness of the six local directions [N/m ×3, N·m/rad ×3]: inf rigid, 0 free."""
+        """Stiffness of the six local directions [N/m ×3, N·m/rad ×3]: inf rigid, 0 free
+        (with a ``stiffness_matrix``: its diagonal)."""
+        if self.stiffness_matrix is not None:
+            return np.diag(self.stiffness_matrix).copy()
         k = np.concatenate([self.translational, self.rotational])
         k[list(JOINT_KINDS[self.kind])] = self.spring
         return k
+
+    @property
+    def elastic_matrix(self) -> np.ndarray:
+        """6×6 stiffness of the elastic directions in the local frame [N/m, N·m/rad]: the
+        ``stiffness_matrix``, or ``diag(k)`` with 0 for rigid and free directions."""
+        if self.stiffness_matrix is not None:
+            return np.array(self.stiffness_matrix)
+        k = self.local_stiffness
+        return np.diag(np.where(np.isfinite(k), k, 0.0))
 
     @property
     def transform(self) -> np.ndarray:
@@ -221,12 +262,11 @@ def joint_spring_matrices(joints) -> np.ndarray:
     """
     out = np.zeros((len(joints), 12, 12))
     for j, joint in enumerate(joints):
-        k = joint.local_stiffness
-        k = np.where(np.isfinite(k), k, 0.0)
+        k = joint.elastic_matrix
         if not k.any():
             continue
         t = joint.transform
-        kc = (t * k) @ t.T
+        kc = t @ k @ t.T
         out[j, :6, :6] = kc
         out[j, 6:, 6:] = kc
         out[j, :6, 6:] = -kc
