@@ -162,3 +162,20 @@ def test_spec_mesh_and_bad_values(planar, capsys):
     assert main(["stiffness", "planar_2r", "--q-deg", "90,-90", "--method", "msa", "--mesh",
                  "10"]) == 0
     assert "msa mesh: link1 10, link2 10" in capsys.readouterr().out
+
+
+def test_meshed_frame_with_joint_clusters_keeps_a_narrow_band():
+    """The 6-RSS welded frame (weld joints: clusters of coincident nodes) meshed in 10: the band
+    order sees what is attached to a cluster's slave nodes as coupled to its masters, so the
+    band back-end's half-bandwidth stays at a few nodes (it was the whole matrix, 845 of 1,050
+    unknowns, when slaves' couplings were dropped), and the compliance equals SuperLU's."""
+    from stiffkit.examples import rss6
+
+    frame, centre = rss6.structure(s_joints="weld", platform="rods")
+    meshed, _ = subdivide(frame, 10)
+    a = Analysis(meshed, backend="auto")
+    assert a.backend == "band"
+    assert a._factor._impl.bandwidth <= 60
+    b = Analysis(meshed, backend="splu")
+    np.testing.assert_allclose(a.node_compliance(centre), b.node_compliance(centre), rtol=1e-9,
+                               atol=1e-9 * np.abs(b.node_compliance(centre)).max())

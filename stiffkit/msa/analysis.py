@@ -71,7 +71,8 @@ class Analysis:
         if dofmap.n_reduced:
             self.backend = choose_backend(backend, dofmap.n_reduced)
             perm = None
-            edges, node_of = self._node_edges(), dofmap.master // 6
+            node_of = dofmap.master // 6
+            edges = self._node_edges(dofmap)
             half_bandwidth = None
             if self.backend == "band" or (
                 backend == "auto" and prefer_band(self.backend, dofmap.n_reduced)
@@ -107,11 +108,37 @@ class Analysis:
             self._stiffness = symmetric_from_lower(self._lower)
         return self._stiffness
 
-    def _node_edges(self) -> np.ndarray:
-        """Node pairs coupled by elements or joints (for the fill-reducing ordering)."""
+    def _node_edges(self, dofmap=None) -> np.ndarray:
+        """Node pairs coupled by elements or joints (for the fill-reducing ordering).
+
+        With ``dofmap``, a node of a cluster (rigid joint directions, rigid offsets) stands for
+        the nodes of its cluster that carry its unknowns, so that what is attached to a slave
+        node counts as coupled to them (else the order misses those couplings and the band
+        comes out as wide as the matrix)."""
         st = self.structure
         joints = np.array([(j.node_a, j.node_b) for j in st.joints], dtype=np.int64)
-        return np.concatenate([st.elements.connectivity, joints.reshape(-1, 2)])
+        edges = np.concatenate([st.elements.connectivity, joints.reshape(-1, 2)])
+        if dofmap is None or not dofmap.clusters:
+            return edges
+        carries = np.zeros(st.n_nodes, dtype=bool)
+        carries[dofmap.master // 6] = True
+        owners: dict[int, np.ndarray] = {}
+        extra = []
+        for cl in dofmap.clusters:
+            own = cl.nodes[carries[cl.nodes]]
+            for v in cl.nodes:
+                owners[int(v)] = own
+            extra += [(int(own[0]), int(o)) for o in own[1:]]
+        in_cluster = np.zeros(st.n_nodes, dtype=bool)
+        in_cluster[list(owners)] = True
+        touched = in_cluster[edges].any(axis=1)
+        out = [edges[~touched], np.array(extra, dtype=np.int64).reshape(-1, 2)]
+        for a, b in edges[touched]:
+            ea = owners.get(int(a), np.array([a]))
+            eb = owners.get(int(b), np.array([b]))
+            out.append(np.array(np.meshgrid(ea, eb)).reshape(2, -1).T)
+        edges = np.concatenate(out)
+        return edges[edges[:, 0] != edges[:, 1]]
 
     @property
     def n_unknowns(self) -> int:
