@@ -48,10 +48,12 @@ def test_goncalves_table_iv_joints_and_links(planar):
     φz = −0.0076 rad and Komatsu/Yoon 1.5234, −2.2567, −0.0073. Joint springs and link beams
     are in series, so the exact compliance is the sum of Tables II and III: δx = 0.09 + 1.46685
     = 1.55685 mm, δy = −0.09 − 2.20016 = −2.29016 mm, φz = −0.0003 − 0.0073339 = −0.0076339 rad.
-    The MSA column is 1.0 % and 0.65 % larger than its own Tables II + III; its Table II MSA
-    column (0.2518, −0.3249 mm against 0.09, −0.09 for the stated springs) shows its MSA joints
-    carried extra compliances the paper does not give, so the difference cannot be reproduced.
-    stiffkit computes the exact series sum.
+    The MSA column is 0.98 % and 0.65 % larger than Table II's Komatsu/Tsai column plus Table
+    III's MSA column (1.5568, −2.2901 mm), and 8.5 % and 8.7 % smaller than its own MSA columns
+    of Tables II + III (1.7186, −2.5250 mm): its Table II MSA column (0.2518, −0.3249 mm against
+    0.09, −0.09 for the stated springs) shows its MSA joints carried extra compliances the paper
+    does not give, so neither difference can be reproduced. stiffkit computes the exact series
+    sum (notebooks/validation_goncalves computes and asserts these percentages).
     """
     q, w = Q90, [1.0, 0, 0, 0, 0, 0]
     both = stiffkit.deflection(planar, q, w, method="vjm").displacement
@@ -63,6 +65,12 @@ def test_goncalves_table_iv_joints_and_links(planar):
              phi]
     np.testing.assert_allclose(both, exact, rtol=1e-12, atol=1e-18)
     np.testing.assert_allclose(both[:2] * 1e3, [1.5720, -2.3050], rtol=0.011)  # paper's MSA
+    tsai_plus_msa = np.array([0.09 + 1.4668, -0.09 - 2.2001])  # Table II Tsai + III MSA [mm]
+    msa_plus_msa = np.array([0.2518 + 1.4668, -0.3249 - 2.2001])  # Table II MSA + III MSA
+    np.testing.assert_allclose(np.array([1.5720, -2.3050]) / tsai_plus_msa - 1, [0.0098, 0.0065],
+                               atol=5e-5)
+    np.testing.assert_allclose(1 - np.array([1.5720, -2.3050]) / msa_plus_msa, [0.085, 0.087],
+                               atol=5e-4)
 
 
 def test_rigid_links_reproduce_joints(ur5, rng):
