@@ -44,7 +44,7 @@ class CartesianStiffness:
     q : ndarray (nq,)
         Configuration [rad or m].
     method : str
-        ``joints``, ``vjm`` or ``msa``.
+        ``joints``, ``vjm``, ``msa`` or ``components``.
     robot : str
         Robot name.
     details : dict

@@ -108,7 +108,10 @@ def test_a_is_the_statics_of_the_chain_beyond_each_component(rng):
     written out with numpy: f_E = R_Eᵀ f, m_E = R_Eᵀ (m + (p_tip − p_E) × f) (world-aligned end
     wrench) — the equilibrium of everything beyond the component — and, for the joint
     springs, Pinocchio's RNEA with the wrench as an external force (no gravity, q̇ = q̈ = 0):
-    the force data.f[j] the parent transmits to joint j balances it, A_j w = −data.f[j]."""
+    the force data.f[j] the parent transmits to joint j balances it, A_j w = −data.f[j]; and
+    as a finite difference of the static equilibrium: the generalized force on a component's
+    deflection is the derivative of the end wrench's work, (A w)_e,k = wᵀ ∂x_tip/∂δ_e,k
+    (virtual work; central differences, h = 1e-6, of Pinocchio's forward kinematics)."""
     robot = spatial_arm()
     model = robot.model
     for _ in range(4):
@@ -123,6 +126,15 @@ def test_a_is_the_statics_of_the_chain_beyond_each_component(rng):
             f, m = w[:3], w[3:] + np.cross(oMtip.translation - p, w[:3])
             np.testing.assert_allclose(tau[i], np.r_[R.T @ f, R.T @ m], rtol=1e-12,
                                        atol=1e-12 * np.abs(tau).max())
+        h = 1e-6
+        for i, M in enumerate(d["component_placements"]):
+            work = []
+            for k in range(6):
+                e = np.zeros(6)
+                e[k] = h
+                work.append(w @ (_tip_after_deflecting(robot, q, M, e)
+                                 - _tip_after_deflecting(robot, q, M, -e)) / (2 * h))
+            np.testing.assert_allclose(tau[i], work, rtol=0, atol=1e-7 * np.abs(tau).max())
         data = model.createData()
         tip = model.frames[model.getFrameId("tool")]
         fext = [pin.Force.Zero() for _ in range(model.njoints)]
