@@ -1,4 +1,4 @@
-"""Closed-form checks of the 3D Euler–Bernoulli frame element (stiffkit.msa)."""
+"""Closed-form checks of the 3D frame element, Euler–Bernoulli and Timoshenko (stiffkit.msa)."""
 
 import numpy as np
 import pytest
@@ -238,3 +238,91 @@ def test_finely_meshed_cantilever_is_not_a_mechanism():
     s = _cantilever((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), n_el)
     u = Analysis(s).solve(LoadCase.at_node(n_el, [0, 0, 10.0, 0, 0, 0])).displacements[n_el]
     np.testing.assert_allclose(u[2], 10.0 * L**3 / (3 * E * IY), rtol=2e-5)
+
+
+# ------------------------------------------------------------------------------- Timoshenko
+AY, AZ = 2.5e-4, 1.6e-4  # shear areas κ_y A, κ_z A [m²] (unequal, as for a rectangle)
+
+
+def test_timoshenko_cantilever_closed_form():
+    """A Timoshenko cantilever (issue 14, item 1) in an arbitrary orientation, meshed in one
+    and in five elements: tip compliance in local axes is the closed form of Timoshenko beam
+    theory (Gere & Timoshenko, *Mechanics of Materials*, §9.11: shear adds FL/κGA to the
+    deflection and nothing to the rotations), δ_y = FL³/3EI_z + FL/(G A_y),
+    δ_z = FL³/3EI_y + FL/(G A_z). Under a uniform load w along local z the tip deflects
+    wL⁴/8EI_y + wL²/(2 G A_z) (same source): the consistent loads stay exact with shear."""
+    direction, reference = (0.3, -0.5, 0.8), (1.0, 0.4, 0.2)
+    R = _local_axes(direction, reference)
+    expected = _closed_form_compliance()
+    expected[1, 1] += L / (G * AY)
+    expected[2, 2] += L / (G * AZ)
+    ex = R[0]
+    for n in (1, 5):
+        nodes = np.outer(np.linspace(0.0, L, n + 1), ex)
+        conn = np.column_stack([np.arange(n), np.arange(1, n + 1)])
+        el = FrameElements(conn, E=E, G=G, A=A, Iy=IY, Iz=IZ, J=J, reference=reference,
+                           Ay=AY, Az=AZ)
+        a = Analysis(Structure(nodes, el, supports=[Support(0)]))
+        T = np.kron(np.eye(2), R)
+        np.testing.assert_allclose(T @ a.node_compliance(n) @ T.T, expected, rtol=1e-10,
+                                   atol=1e-10 * np.abs(expected).max())
+        w = 40.0  # [N/m] along local z
+        u = a.solve(LoadCase(uniform=[UniformLoad(np.arange(n), [0, 0, w], axes="local")]))
+        tip = R @ u.displacements[n, :3]
+        np.testing.assert_allclose(tip[2], w * L**4 / (8 * E * IY) + w * L**2 / (2 * G * AZ),
+                                   rtol=1e-10)
+
+
+def test_timoshenko_matrices_agree_with_each_other_and_euler_bernoulli():
+    """With shear areas, the three element routes agree (matrix-free end forces = K_l u,
+    closed-form global matrix = TᵀK_lT), the matrix is symmetric with no force for the six
+    rigid-body motions, and infinite shear areas give the Euler–Bernoulli matrix (to
+    round-off: the coefficients are formed in another order)."""
+    rng = np.random.default_rng(17)
+    n = 9
+    length = rng.uniform(0.05, 2.0, n)
+    props = [rng.uniform(1e10, 2e11, n), rng.uniform(1e10, 8e10, n), rng.uniform(1e-5, 1e-3, n),
+             rng.uniform(1e-9, 1e-7, n), rng.uniform(1e-9, 1e-7, n), rng.uniform(1e-9, 1e-7, n)]
+    shear = {"Ay": rng.uniform(1e-6, 1e-3, n), "Az": rng.uniform(1e-6, 1e-3, n)}
+    k = local_stiffness(length, *props, **shear)
+    np.testing.assert_array_equal(k, np.swapaxes(k, 1, 2))
+    u = rng.standard_normal((n, 12)) * 1e-3
+    expected = np.einsum("nij,nj->ni", k, u)
+    np.testing.assert_allclose(local_end_forces(u, length, *props, **shear), expected,
+                               rtol=1e-12, atol=1e-12 * np.abs(expected).max())
+    _, rotation, _ = element_axes(rng.standard_normal((n, 3)), rng.standard_normal((n, 3)),
+                                  rng.standard_normal((n, 3)))
+    full = rotate_to_global(k, rotation).reshape(n, 144)
+    got = global_stiffness(length, *props, rotation, Ay=shear["Ay"], Az=shear["Az"])
+    np.testing.assert_allclose(got, full, rtol=0, atol=1e-13 * np.abs(full).max())
+    for e in range(n):  # rigid-body modes: translations, rotations about node a
+        x_b = np.array([length[e], 0.0, 0.0])
+        for i in range(6):
+            t = np.zeros(12)
+            if i < 3:
+                t[i] = t[6 + i] = 1.0
+            else:
+                t[i] = t[6 + i] = 1.0
+                t[6:9] = np.cross(np.eye(3)[i - 3], x_b)
+            np.testing.assert_allclose(k[e] @ t, 0.0, atol=1e-9 * np.abs(k[e]).max())
+    inf = {"Ay": np.full(n, np.inf), "Az": np.full(n, np.inf)}
+    np.testing.assert_allclose(local_stiffness(length, *props, **inf),
+                               local_stiffness(length, *props), rtol=1e-14, atol=0)
+
+
+def test_shear_area_checks():
+    """Shear areas come in pairs and must be > 0 (inf allowed: no shear deformation)."""
+    from stiffkit.errors import InputError
+
+    with pytest.raises(InputError, match="both shear areas"):
+        FrameElements([[0, 1]], E=E, G=G, A=A, Iy=IY, Iz=IZ, J=J, Ay=AY)
+    with pytest.raises(InputError, match=r"Az \[m²\] of element 0 is -1.0"):
+        FrameElements([[0, 1]], E=E, G=G, A=A, Iy=IY, Iz=IZ, J=J, Ay=AY, Az=-1.0)
+    with pytest.raises(InputError, match="Ay .* is nan"):
+        FrameElements([[0, 1]], E=E, G=G, A=A, Iy=IY, Iz=IZ, J=J, Ay=np.nan, Az=AZ)
+    a = FrameElements([[0, 1]], E=E, G=G, A=A, Iy=IY, Iz=IZ, J=J, Ay=AY, Az=np.inf)
+    b = FrameElements([[1, 2]], E=E, G=G, A=A, Iy=IY, Iz=IZ, J=J)
+    both = FrameElements.concatenate([a, b])
+    np.testing.assert_array_equal(both.Ay, [AY, np.inf])
+    np.testing.assert_array_equal(both.Az, [np.inf, np.inf])
+    assert FrameElements.concatenate([b, b]).Ay is None

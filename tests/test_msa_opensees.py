@@ -1,5 +1,6 @@
 """Peer check of stiffkit.msa against OpenSeesPy on a 3D frame with a closed loop and
-released joints (revolute with and without spring, spherical).
+released joints (revolute with and without spring, spherical), with Euler–Bernoulli
+(``elasticBeamColumn``) and Timoshenko (``ElasticTimoshenkoBeam``) elements.
 
 OpenSeesPy only imports with its bundled libraries on the loader path, so it runs in a
 subprocess with ``LD_LIBRARY_PATH=<site-packages>/openseespylinux/lib``; the script is below.
@@ -7,15 +8,8 @@ Rigid joint directions are ``equalDOF`` (exact elimination with the Transformati
 joint springs ``zeroLength`` elements, line loads ``eleLoad -beamUniform``.
 """
 
-import importlib.util
-import json
-import os
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
-import pytest
+from opensees_peer import run_opensees
 
 from stiffkit.msa import (
     Analysis,
@@ -41,8 +35,12 @@ for node, mask in m["fix"]:
     ops.fix(node, *mask)
 for e, el in enumerate(m["elements"]):
     ops.geomTransf("Linear", e, *el["vecxz"])
-    ops.element("elasticBeamColumn", e, el["a"], el["b"], el["A"], el["E"], el["G"], el["J"],
-                el["Iy"], el["Iz"], e)
+    if "Avy" in el:
+        ops.element("ElasticTimoshenkoBeam", e, el["a"], el["b"], el["E"], el["G"], el["A"],
+                    el["J"], el["Iy"], el["Iz"], el["Avy"], el["Avz"], e)
+    else:
+        ops.element("elasticBeamColumn", e, el["a"], el["b"], el["A"], el["E"], el["G"],
+                    el["J"], el["Iy"], el["Iz"], e)
 for retained, constrained, dofs in m["equal"]:
     ops.equalDOF(retained, constrained, *dofs)
 for k, (a, b, stiffness, direction) in enumerate(m["springs"]):
@@ -74,7 +72,7 @@ E, G = 2.1e11, 8.1e10  # [Pa]
 SECTION = dict(A=4.0e-4, Iy=3.0e-7, Iz=5.0e-7, J=6.0e-7)  # [m², m⁴]
 
 
-def _frame():
+def _frame(shear=None):
     """A 2 m x 1.5 m x 2 m one-storey 3D frame: four clamped columns, a closed ring of top
     beams, a braced bay. Releases: a revolute joint about y with a 2e4 N·m/rad spring (nodes
     5-8), a spherical pin (nodes 4-9), a brace pinned about x at both ends (nodes 1-10, 6-11)."""
@@ -94,7 +92,7 @@ def _frame():
     ]  # brace, base of column 1 to top of column 2
     refs = [[1, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
             [0, 0.3, 1], [0, 0, 1], [0, -1, 1], [0, 0, 1], [1, 0, 0]]  # fmt: skip
-    el = FrameElements(np.array(conn), E=E, G=G, **SECTION, reference=refs)
+    el = FrameElements(np.array(conn), E=E, G=G, **SECTION, reference=refs, **(shear or {}))
     joints = [
         Joint(5, 8, "revolute", axis=[0, 1, 0], spring=2.0e4),
         Joint(4, 9, "spherical"),
@@ -120,6 +118,9 @@ def _opensees_model(s, loads):
          **{k: float(getattr(el, k)[e]) for k in SECTION}}
         for e, (a, b) in enumerate(el.connectivity)
     ]  # fmt: skip
+    if el.shear:
+        for e, d in enumerate(elements):
+            d.update(Avy=float(el.Ay[e]), Avz=float(el.Az[e]))
     return {
         "nodes": s.nodes.tolist(),
         "fix": [[i, [1] * 6] for i in range(4)],
@@ -134,24 +135,7 @@ def _opensees_model(s, loads):
 
 
 def _run_opensees(model):
-    spec = importlib.util.find_spec("openseespylinux")
-    if importlib.util.find_spec("openseespy") is None or spec is None:
-        pytest.skip("openseespy is not installed (pip install openseespy) - peer check skipped")
-    lib = Path(spec.submodule_search_locations[0]) / "lib"
-    env = dict(os.environ)
-    env["LD_LIBRARY_PATH"] = f"{lib}{os.pathsep}{env.get('LD_LIBRARY_PATH', '')}"
-    proc = subprocess.run(
-        [sys.executable, "-c", OPENSEES_SCRIPT],
-        input=json.dumps(model),
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=120,
-        check=False,
-    )
-    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT")]
-    assert proc.returncode == 0 and lines, f"OpenSees failed:\n{proc.stdout}\n{proc.stderr}"
-    out = json.loads(lines[-1][len("RESULT") :])
+    out = run_opensees(OPENSEES_SCRIPT, model)
     return np.array(out["disp"]), np.array(out["reaction"])
 
 
@@ -159,7 +143,23 @@ def test_frame_with_loop_and_releases_matches_opensees():
     """Displacements of every node and the base reactions agree with OpenSeesPy
     (elasticBeamColumn, equalDOF, zeroLength, beamUniform; Transformation handler, UmfPack)
     to a relative 1e-6."""
-    s, loads = _frame()
+    _check_against_opensees(*_frame())
+
+
+def test_timoshenko_frame_matches_opensees():
+    """The same frame with Timoshenko elements (shear areas A_y = 0.4 A, A_z = 0.25 A, every
+    element) against OpenSeesPy's ElasticTimoshenkoBeam (issue 14, item 1): displacements
+    and reactions to a relative 1e-6; shear moves the frame by far more than that (a test
+    that Euler–Bernoulli elements fail)."""
+    shear = {"Ay": 0.4 * SECTION["A"], "Az": 0.25 * SECTION["A"]}
+    s, loads = _frame(shear)
+    _check_against_opensees(s, loads)
+    plain = Analysis(_frame()[0]).solve(loads).displacements
+    sheared = Analysis(s).solve(loads).displacements
+    assert np.abs(sheared - plain).max() > 1e-3 * np.abs(plain).max()
+
+
+def _check_against_opensees(s, loads):
     res = Analysis(s).solve(loads)
     disp, reaction = _run_opensees(_opensees_model(s, loads))
     scale = np.abs(disp).max()

@@ -4,9 +4,10 @@ A standalone core that knows nothing about robots or Pinocchio (Gonçalves et al
 eqs. 29–33). Units are SI (m, rad, N, N·m, Pa); every node has six DOFs
 ``[ux, uy, uz, rx, ry, rz]`` ([linear; angular], global axes).
 
-* :class:`Structure` — nodes [m], :class:`FrameElements` (3D Euler–Bernoulli beams),
-  :class:`Joint` (weld, revolute, prismatic, spherical between coincident nodes; rigid
-  directions are exact constraints, not penalty springs), :class:`Support`.
+* :class:`Structure` — nodes [m], :class:`FrameElements` (3D Euler–Bernoulli beams, or
+  Timoshenko with shear areas), :class:`Joint` (weld, revolute, prismatic, spherical between
+  coincident nodes; rigid directions are exact constraints, not penalty springs),
+  :class:`Support`.
 * :class:`LoadCase` — :class:`NodalLoad` wrenches [N, N·m] and :class:`UniformLoad` [N/m].
 * :class:`Analysis` — assembles (vectorised, chunk by chunk), eliminates constraints exactly,
   factorises once (LAPACK's banded Cholesky for slender structures, a sparse Cholesky or

@@ -229,7 +229,8 @@ class Analysis:
         st = self.structure
         el = st.elements
         u_local = to_local(st.rotations, u[element_dofs(el.connectivity)])
-        q = local_end_forces(u_local, st.lengths, el.E, el.G, el.A, el.Iy, el.Iz, el.J)
+        q = local_end_forces(u_local, st.lengths, el.E, el.G, el.A, el.Iy, el.Iz, el.J,
+                             Ay=el.Ay, Az=el.Az)
         return q - p_local
 
     def _result(self, case, u, f_nodal, p_local, res) -> StaticResult:

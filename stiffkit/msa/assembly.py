@@ -29,7 +29,8 @@ def element_dofs(pairs: np.ndarray) -> np.ndarray:
 def coefficients(structure) -> np.ndarray:
     """The :func:`.beam.coefficient_table` of all frame elements, ``(n_elements, 21)``."""
     el = structure.elements
-    return coefficient_table(structure.lengths, el.E, el.G, el.A, el.Iy, el.Iz, el.J)
+    return coefficient_table(structure.lengths, el.E, el.G, el.A, el.Iy, el.Iz, el.J,
+                             Ay=el.Ay, Az=el.Az)
 
 
 def element_matrices(structure, subset=slice(None), entries=None, table=None) -> np.ndarray:

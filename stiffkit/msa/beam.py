@@ -1,4 +1,5 @@
-r"""Vectorised math of 3D Euler–Bernoulli frame elements (plain arrays, no model objects).
+r"""Vectorised math of 3D frame elements (plain arrays, no model objects): Euler–Bernoulli,
+or Timoshenko where shear areas are given.
 
 Local axes of an element from node ``a`` to node ``b``: ``x`` along the element
 (:math:`e_x = (x_b - x_a)/L`), ``z = normalise(e_x × r)`` and ``y = z × x``, with ``r`` the
@@ -9,6 +10,18 @@ End DOFs of an element, local or global: ``[ux, uy, uz, rx, ry, rz]`` at ``a`` t
 A rotation ``R`` (rows = local axes in global coordinates) maps global to local components,
 :math:`u_{local} = R\,u_{global}`, and the 12×12 element matrix rotates as
 :math:`K_g = T^T K_l T` with :math:`T = \mathrm{diag}(R, R, R, R)`.
+
+Shear deformation (Timoshenko; Przemieniecki 1968, *Theory of Matrix Structural Analysis*
+§5.6): with shear areas :math:`A_{sy} = \kappa_y A`, :math:`A_{sz} = \kappa_z A` and
+
+.. math:: \Phi_y = \frac{12 E I_z}{G A_{sy} L^2},\qquad \Phi_z = \frac{12 E I_y}{G A_{sz} L^2},
+
+bending in the x–y plane (shear along y) uses :math:`12EI_z/((1+\Phi_y)L^3)`,
+:math:`6EI_z/((1+\Phi_y)L^2)`, :math:`(4+\Phi_y)EI_z/((1+\Phi_y)L)` and
+:math:`(2-\Phi_y)EI_z/((1+\Phi_y)L)`, and the x–z plane the same with :math:`I_y, \Phi_z`.
+These are the exact end stiffnesses of a Timoshenko beam: a cantilever's tip deflects
+:math:`FL^3/3EI + FL/(\kappa G A)`. :math:`\Phi = 0` (no shear areas, or infinite ones) is
+Euler–Bernoulli, and costs nothing extra.
 """
 
 from __future__ import annotations
@@ -72,8 +85,9 @@ def _cross(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
     np.subtract(a[0] * b[1], a[1] * b[0], out=out[2])
 
 
-def local_stiffness(length, E, G, A, Iy, Iz, J):
-    r"""12×12 local stiffness matrices of Euler–Bernoulli frame elements (no shear deformation).
+def local_stiffness(length, E, G, A, Iy, Iz, J, *, Ay=None, Az=None):
+    r"""12×12 local stiffness matrices of frame elements (Euler–Bernoulli, or Timoshenko with
+    shear areas ``Ay``, ``Az``; module docstring).
 
     Parameters
     ----------
@@ -87,6 +101,9 @@ def local_stiffness(length, E, G, A, Iy, Iz, J):
         Second moments of area about the local y and z axes [m⁴].
     J : (n,) array
         Torsion constants [m⁴].
+    Ay, Az : (n,) array, optional
+        Shear areas ``κ_y A``, ``κ_z A`` [m²] for shear along local y and z; ``inf`` or None:
+        no shear deformation.
 
     Returns
     -------
@@ -94,32 +111,44 @@ def local_stiffness(length, E, G, A, Iy, Iz, J):
         Local stiffness [N/m, N/rad, N·m/m, N·m/rad]; for example ``k[1, 1] = 12 E Iz / L³``,
         ``k[0, 0] = E A / L``, ``k[3, 3] = G J / L``.
     """
-    values = coefficient_table(length, E, G, A, Iy, Iz, J)
+    values = coefficient_table(length, E, G, A, Iy, Iz, J, Ay=Ay, Az=Az)
     # one contiguous gather writes all 144 entries (faster than 54 strided writes)
     return np.take(values, _GATHER, axis=1).reshape(-1, 12, 12)
 
 
-def coefficient_table(length, E, G, A, Iy, Iz, J) -> np.ndarray:
+def coefficient_table(length, E, G, A, Iy, Iz, J, *, Ay=None, Az=None) -> np.ndarray:
     r"""The stiffness coefficients of each element, ``(n, 21)``: column 0 is 0, then each of
     :math:`EA/L, GJ/L, 12EI_z/L^3, 6EI_z/L^2, 4EI_z/L, 2EI_z/L` and the same with
-    :math:`I_y` as ``+value, -value`` [N/m, N·m/rad, N/m, N, N·m, N·m, ...]; the entries of
+    :math:`I_y` as ``+value, -value`` [N/m, N·m/rad, N/m, N, N·m, N·m, ...] (with shear areas,
+    the Timoshenko coefficients of the module docstring); the entries of
     :func:`local_stiffness` and :func:`global_stiffness` are gathered from it.
 
     Parameters
     ----------
-    length, E, G, A, Iy, Iz, J : (n,) arrays
-        As in :func:`local_stiffness` [m, Pa, Pa, m², m⁴, m⁴, m⁴].
+    length, E, G, A, Iy, Iz, J, Ay, Az : (n,) arrays
+        As in :func:`local_stiffness` [m, Pa, Pa, m², m⁴, m⁴, m⁴, m², m²].
     """
     L = np.asarray(length, float)
     ea = E * A / L
     gj = G * J / L
-    z3, z2, z1, z0 = 12 * E * Iz / L**3, 6 * E * Iz / L**2, 4 * E * Iz / L, 2 * E * Iz / L
-    y3, y2, y1, y0 = 12 * E * Iy / L**3, 6 * E * Iy / L**2, 4 * E * Iy / L, 2 * E * Iy / L
+    z3, z2, z1, z0 = _bending(L, E, Iz, G, Ay)
+    y3, y2, y1, y0 = _bending(L, E, Iy, G, Az)
     values = np.zeros((L.shape[0], 1 + 2 * len(_COEFFICIENTS)))  # column 0 stays 0
     for c, v in enumerate((ea, gj, z3, z2, z1, z0, y3, y2, y1, y0)):
         values[:, 1 + 2 * c] = v
         values[:, 2 + 2 * c] = -v
     return values
+
+
+def _bending(L, E, inertia, G, shear_area):
+    """``12EI/L³, 6EI/L², 4EI/L, 2EI/L`` of one bending plane, with the Timoshenko factor
+    ``Φ = 12 EI / (G A_s L²)`` where a shear area ``A_s`` is given (module docstring)."""
+    if shear_area is None:
+        return (12 * E * inertia / L**3, 6 * E * inertia / L**2, 4 * E * inertia / L,
+                2 * E * inertia / L)
+    phi = 12 * E * inertia / (G * np.asarray(shear_area, float) * L**2)  # A_s = inf: Φ = 0
+    f = E * inertia / (L * (1 + phi))
+    return 12 * f / L**2, 6 * f / L, (4 + phi) * f, (2 - phi) * f
 
 
 def _column(name: str) -> int:
@@ -155,15 +184,15 @@ def _gather_index() -> np.ndarray:
 _GATHER = _gather_index()
 
 
-def local_end_forces(u_local, length, E, G, A, Iy, Iz, J):
+def local_end_forces(u_local, length, E, G, A, Iy, Iz, J, *, Ay=None, Az=None):
     r"""End forces :math:`q = K_l u_l` of frame elements, without forming :math:`K_l`.
 
     Parameters
     ----------
     u_local : (n, 12) array
         End displacements in local axes [m, rad], ends ``a`` then ``b``.
-    length, E, G, A, Iy, Iz, J : (n,) arrays
-        As in :func:`local_stiffness` [m, Pa, Pa, m², m⁴, m⁴, m⁴].
+    length, E, G, A, Iy, Iz, J, Ay, Az : (n,) arrays
+        As in :func:`local_stiffness` [m, Pa, Pa, m², m⁴, m⁴, m⁴, m², m²].
 
     Returns
     -------
@@ -177,18 +206,18 @@ def local_end_forces(u_local, length, E, G, A, Iy, Iz, J):
     q[:, 6] = -q[:, 0]
     q[:, 3] = G * J / L * (u[:, 3] - u[:, 9])
     q[:, 9] = -q[:, 3]
-    ei = E * Iz  # local x-y plane: uy (1, 7), rz (5, 11)
+    k3, k2, k1, k0 = _bending(L, E, Iz, G, Ay)  # local x-y plane: uy (1, 7), rz (5, 11)
     dv = u[:, 1] - u[:, 7]
-    q[:, 1] = 12 * ei / L**3 * dv + 6 * ei / L**2 * (u[:, 5] + u[:, 11])
+    q[:, 1] = k3 * dv + k2 * (u[:, 5] + u[:, 11])
     q[:, 7] = -q[:, 1]
-    q[:, 5] = 6 * ei / L**2 * dv + ei / L * (4 * u[:, 5] + 2 * u[:, 11])
-    q[:, 11] = 6 * ei / L**2 * dv + ei / L * (2 * u[:, 5] + 4 * u[:, 11])
-    ei = E * Iy  # local x-z plane: uz (2, 8), ry (4, 10)
+    q[:, 5] = k2 * dv + (k1 * u[:, 5] + k0 * u[:, 11])
+    q[:, 11] = k2 * dv + (k0 * u[:, 5] + k1 * u[:, 11])
+    k3, k2, k1, k0 = _bending(L, E, Iy, G, Az)  # local x-z plane: uz (2, 8), ry (4, 10)
     dw = u[:, 2] - u[:, 8]
-    q[:, 2] = 12 * ei / L**3 * dw - 6 * ei / L**2 * (u[:, 4] + u[:, 10])
+    q[:, 2] = k3 * dw - k2 * (u[:, 4] + u[:, 10])
     q[:, 8] = -q[:, 2]
-    q[:, 4] = -6 * ei / L**2 * dw + ei / L * (4 * u[:, 4] + 2 * u[:, 10])
-    q[:, 10] = -6 * ei / L**2 * dw + ei / L * (2 * u[:, 4] + 4 * u[:, 10])
+    q[:, 4] = -k2 * dw + (k1 * u[:, 4] + k0 * u[:, 10])
+    q[:, 10] = -k2 * dw + (k0 * u[:, 4] + k1 * u[:, 10])
     return q
 
 
@@ -238,8 +267,8 @@ def _global_gather() -> np.ndarray:
 _GLOBAL_GATHER = _global_gather()
 
 
-def global_stiffness(length, E, G, A, Iy, Iz, J, rotation, entries=None):
-    r"""Global 12×12 stiffness of Euler–Bernoulli frame elements in closed form,
+def global_stiffness(length, E, G, A, Iy, Iz, J, rotation, entries=None, *, Ay=None, Az=None):
+    r"""Global 12×12 stiffness of frame elements in closed form,
     :math:`K_g = T^T K_l T` without the 12×12 products.
 
     With the local axes :math:`e_1, e_2, e_3` (rows of ``rotation``) and
@@ -253,7 +282,8 @@ def global_stiffness(length, E, G, A, Iy, Iz, J, rotation, entries=None):
         K_{rr'} = -\tfrac{GJ}{L} P_1 + \tfrac{2EI_y}{L} P_2 + \tfrac{2EI_z}{L} P_3,
 
     their negatives or transposes (``R^T M R = Σ M_{ij} e_i e_j^T`` for each local block
-    ``M`` of :func:`local_stiffness`); a 3× faster route to the same matrices as
+    ``M`` of :func:`local_stiffness`; with shear areas the bending coefficients are the
+    Timoshenko ones, same blocks); a 3× faster route to the same matrices as
     ``rotate_to_global(local_stiffness(...), rotation)`` (tested equal to round-off).
 
     Parameters
@@ -264,6 +294,8 @@ def global_stiffness(length, E, G, A, Iy, Iz, J, rotation, entries=None):
         Rows = local axes in global coordinates.
     entries : (m,) int array, optional
         Flat indices ``12 i + j`` of the entries wanted (default: all 144).
+    Ay, Az : (n,) arrays, optional
+        Shear areas [m²] (:func:`local_stiffness`).
 
     Returns
     -------
@@ -271,7 +303,7 @@ def global_stiffness(length, E, G, A, Iy, Iz, J, rotation, entries=None):
         Row-major flattened global matrices (or the ``entries`` asked for)
         [N/m, N/rad, N·m/m, N·m/rad].
     """
-    table = coefficient_table(length, E, G, A, Iy, Iz, J)
+    table = coefficient_table(length, E, G, A, Iy, Iz, J, Ay=Ay, Az=Az)
     return global_from_table(table, rotation, entries)
 
 
@@ -309,6 +341,11 @@ def global_from_table(table: np.ndarray, rotation, entries=None) -> np.ndarray:
 
 def consistent_uniform_loads(length, w_local):
     r"""Consistent nodal loads of a uniform line load in local axes (exact for cubic beams).
+
+    The same for Timoshenko elements: the fixed-end forces of a uniform load do not depend on
+    shear deformation (by symmetry the end shears are :math:`wL/2`, and :math:`\theta(0) =
+    \theta(L) = 0` with :math:`\theta' = M/EI` gives :math:`\int_0^L M\,dx = 0`, hence
+    :math:`wL^2/12`), so the nodal displacements stay exact.
 
     Axial: :math:`w_x L/2` at both ends. Transverse :math:`w_y`: forces :math:`w_y L/2` and
     moments :math:`\pm w_y L^2/12` about z; transverse :math:`w_z`: forces :math:`w_z L/2` and

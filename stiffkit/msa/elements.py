@@ -1,4 +1,5 @@
-"""A group of 3D Euler–Bernoulli frame elements, stored as arrays (one row an element)."""
+"""A group of 3D frame elements (Euler–Bernoulli, or Timoshenko with shear areas), stored as
+arrays (one row an element)."""
 
 from __future__ import annotations
 
@@ -12,12 +13,12 @@ from ..errors import InputError
 __all__ = ["FrameElements"]
 
 _PROPERTIES = ("E", "G", "A", "Iy", "Iz", "J")
-_UNITS = {"E": "Pa", "G": "Pa", "A": "m²", "Iy": "m⁴", "Iz": "m⁴", "J": "m⁴"}
+_SHEAR = ("Ay", "Az")
+_UNITS = {"E": "Pa", "G": "Pa", "A": "m²", "Iy": "m⁴", "Iz": "m⁴", "J": "m⁴", "Ay": "m²",
+          "Az": "m²"}
 
 
-
-
-def _per_element(name: str, value, n: int) -> np.ndarray:
+def _per_element(name: str, value, n: int, *, allow_inf: bool = False) -> np.ndarray:
     try:
         a = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -28,23 +29,25 @@ def _per_element(name: str, value, n: int) -> np.ndarray:
         raise InputError(
             f"FrameElements.{name} has shape {a.shape}; give one number or one per element ({n},)"
         )
-    bad = ~(np.isfinite(a) & (a > 0))
+    bad = ~((np.isfinite(a) | (allow_inf & (a == np.inf))) & (a > 0))
     if bad.any():
         e = int(np.flatnonzero(bad)[0])
+        allowed = "> 0 (inf: no shear deformation)" if allow_inf else "finite and > 0"
         raise InputError(
             f"FrameElements.{name} [{_UNITS[name]}] of element {e} is {float(a[e])!r};"
-            " it must be finite and > 0"
+            f" it must be {allowed}"
         )
     return readonly(a, None)
 
 
 @dataclass(frozen=True, eq=False)
 class FrameElements:
-    r"""Straight, uniform 3D Euler–Bernoulli frame elements (beams), one row per element.
+    r"""Straight, uniform 3D frame elements (beams), one row per element.
 
     Each element joins two nodes rigidly in all six DOFs; its 12×12 local stiffness uses
     :math:`EA/L` (axial), :math:`GJ/L` (torsion), :math:`12EI/L^3, 6EI/L^2, 4EI/L, 2EI/L`
-    (bending about local z with :math:`I_z`, about local y with :math:`I_y`).
+    (bending about local z with :math:`I_z`, about local y with :math:`I_y`; Euler–Bernoulli),
+    or with shear areas the Timoshenko coefficients of :mod:`stiffkit.msa.beam`.
 
     Parameters
     ----------
@@ -65,6 +68,11 @@ class FrameElements:
         length, not parallel to the element). Default: global z, or global y for elements
         nearly parallel to z (``|e_x · z| > 0.999``), the choice is made when the structure is
         built.
+    Ay, Az : float or (n,) array, optional
+        Shear areas ``κ_y A``, ``κ_z A`` [m²] for shear along local y and local z (Timoshenko
+        shear deformation, e.g. from :meth:`stiffkit.core.sections.Section.shear_coefficients`);
+        ``inf`` for an element without shear deformation. Default None: every element
+        Euler–Bernoulli.
 
     Examples
     --------
@@ -82,6 +90,8 @@ class FrameElements:
     Iz: np.ndarray
     J: np.ndarray
     reference: np.ndarray | None = field(default=None, kw_only=True)
+    Ay: np.ndarray | None = field(default=None, kw_only=True)
+    Az: np.ndarray | None = field(default=None, kw_only=True)
 
     def __post_init__(self) -> None:
         try:
@@ -109,6 +119,12 @@ class FrameElements:
         object.__setattr__(self, "connectivity", readonly(conn, None))
         for name in _PROPERTIES:
             object.__setattr__(self, name, _per_element(name, getattr(self, name), n))
+        if (self.Ay is None) != (self.Az is None):
+            raise InputError("FrameElements: give both shear areas Ay and Az, or neither")
+        if self.Ay is not None:
+            for name in _SHEAR:
+                value = _per_element(name, getattr(self, name), n, allow_inf=True)
+                object.__setattr__(self, name, value)
         if self.reference is not None:
             ref = np.asarray(self.reference, dtype=float)
             if ref.shape == (3,):
@@ -129,6 +145,11 @@ class FrameElements:
 
     def __len__(self) -> int:
         return int(self.connectivity.shape[0])
+
+    @property
+    def shear(self) -> bool:
+        """True when the group has shear areas (Timoshenko elements)."""
+        return self.Ay is not None
 
     @classmethod
     def empty(cls) -> FrameElements:
@@ -156,6 +177,9 @@ class FrameElements:
             return cls.empty()
         conn = np.concatenate([g.connectivity for g in groups])
         props = {p: np.concatenate([getattr(g, p) for g in groups]) for p in _PROPERTIES}
+        if any(g.shear for g in groups):  # Euler–Bernoulli groups: infinite shear areas
+            props.update({p: np.concatenate([getattr(g, p) if g.shear else np.full(len(g), np.inf)
+                                             for g in groups]) for p in _SHEAR})
         if all(g.reference is None for g in groups):
             return cls(conn, **props)
         refs = [g.reference if g.reference is not None else _default_refs_marker(len(g))

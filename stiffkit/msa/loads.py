@@ -61,7 +61,8 @@ class UniformLoad:
     r"""A uniform force per unit length on one or more frame elements.
 
     Turned into consistent nodal loads (:math:`wL/2` and :math:`\pm wL^2/12` per end), which
-    make the nodal displacements of a uniformly loaded Euler–Bernoulli beam exact.
+    make the nodal displacements of a uniformly loaded beam exact (Euler–Bernoulli or
+    Timoshenko: :func:`~stiffkit.msa.beam.consistent_uniform_loads`).
 
     Parameters
     ----------
