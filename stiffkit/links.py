@@ -31,13 +31,13 @@ from functools import lru_cache
 import numpy as np
 import pinocchio as pin
 
-from .core.beams import beam_frame_rotation, cantilever_compliance
+from .core.beams import beam_frame_rotation, cantilever_compliance, default_y_axis
 from .errors import SpecError
 from .link_matrix import matrix_element, matrix_links
 from .robot import Robot
 
 __all__ = ["Element", "compliant_elements", "centre_line", "primary_link_frame",
-           "default_beam_end", "path_joints"]
+           "default_beam_end", "path_joints", "section_y_axis", "shear_areas"]
 
 _MIN_LENGTH = 1e-9  # m: shorter partial segments are dropped
 
@@ -132,6 +132,33 @@ def centre_line(robot: Robot, link: str) -> np.ndarray:
     return np.array([frame.placement.act(np.asarray(p, dtype=float)) for p in pts])
 
 
+def section_y_axis(robot: Robot, link: str, direction: np.ndarray) -> np.ndarray:
+    """Where the section's local y axis points for a segment of ``link``'s centre line along
+    ``direction``, both in the link's *joint* frame [-] (a hint for
+    :func:`~stiffkit.core.beams.beam_frame_rotation`).
+
+    The link-frame rule of the spec: its ``y_axis`` (given in the link frame), or by default
+    the link-frame coordinate axis most normal to the segment
+    (:func:`~stiffkit.core.beams.default_y_axis` of the direction in link coordinates), each
+    rotated into the joint frame. The rule is fixed to the link, so a section turns with its
+    link, whatever the pose; every method (``vjm``, ``msa``, loads, drawing) uses it.
+    """
+    spec = robot.spec.links[link]
+    R = np.asarray(robot.model.frames[robot.link_frame_id(link)].placement.rotation)
+    y = spec.y_axis if spec.y_axis is not None else default_y_axis(R.T @ direction)
+    return R @ y
+
+
+def shear_areas(robot: Robot, link: str) -> tuple[float, float] | None:
+    """Shear areas ``(κ_y A, κ_z A)`` [m²] of a link's section when its spec asks for
+    Timoshenko shear (``shear = true``), else None."""
+    spec = robot.spec.links[link]
+    if not spec.shear:
+        return None
+    ky, kz = spec.section.shear_coefficients(spec.material.poisson_ratio)
+    return ky * spec.section.area, kz * spec.section.area
+
+
 def path_joints(robot: Robot, joint_id: int) -> list[int]:
     """Joint ids from the base (0: the fixed base body, which may carry a beam such as a
     pedestal or pylon, given by ``points``) to ``joint_id`` (inclusive)."""
@@ -218,16 +245,13 @@ def _segments(robot: Robot, link: str, joint_id: int, target: np.ndarray,
     mat, sec = spec.material, spec.section
     shear = sec.shear_coefficients(mat.poisson_ratio) if spec.shear else None
     pts = _truncate(_insert_cuts(centre_line(robot, link), cuts), target)
-    y_hint = None
-    if spec.y_axis is not None:
-        y_hint = robot.model.frames[robot.link_frame_id(link)].placement.rotation @ spec.y_axis
     out = []
     for s in range(len(pts) - 1):
         a, b = pts[s], pts[s + 1]
         length = float(np.linalg.norm(b - a))
         if length < _MIN_LENGTH:
             continue
-        R = beam_frame_rotation(b - a, y_hint)
+        R = beam_frame_rotation(b - a, section_y_axis(robot, link, b - a))
         C = cantilever_compliance(length, mat.E, mat.G, sec.area, sec.Iy, sec.Iz, sec.J,
                                   shear=shear)
         C.setflags(write=False)

@@ -33,7 +33,7 @@ import numpy as np
 
 from .core.beams import beam_frame_rotation, cantilever_compliance
 from .errors import InputError, SpecError
-from .links import centre_line, compliant_elements, link_inertias, path_joints
+from .links import centre_line, compliant_elements, link_inertias, path_joints, section_y_axis
 from .robot import Robot
 from .state import KinematicState
 
@@ -236,7 +236,7 @@ def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, 
     path = path_joints(robot, fr.parentJoint)
     for k, jid in enumerate(path):
         if jid in beams:
-            target = world.oMi[path[k + 1]].translation if k + 1 < len(path) else p_tip
+            target = _joint_anchor(model, world, path[k + 1]) if k + 1 < len(path) else p_tip
             dx = dx + _link_pieces(robot, beams[jid], jid, world, target, p_tip, contributions)
     return LoadResponse(dx, tau, dq, contributions)
 
@@ -259,6 +259,13 @@ def _matrix_wrench(robot: Robot, world: _World, e, o: np.ndarray) -> np.ndarray:
     return w
 
 
+def _joint_anchor(model, world, c: int) -> np.ndarray:
+    """Where joint ``c`` rides on its parent body [m, world]: its origin fixed in the parent
+    (``jointPlacements``, as :func:`stiffkit.links.compliant_elements` truncates the parent's
+    beam), which a prismatic joint's slide does not move."""
+    return world.oMi[model.parents[c]].act(np.asarray(model.jointPlacements[c].translation))
+
+
 def _carry(R: np.ndarray, origin: np.ndarray, p_tip: np.ndarray, u: np.ndarray) -> np.ndarray:
     """World-aligned tip displacement from a small displacement ``u`` (E axes) of frame E."""
     du, dphi = R @ u[:3], R @ u[3:]
@@ -271,19 +278,19 @@ def _link_pieces(robot, link, jid, world, target, p_tip, contributions) -> np.nd
     ls = robot.spec.links[link]
     mat, sec = ls.material, ls.section
     shear = sec.shear_coefficients(mat.poisson_ratio) if ls.shear else None
-    pts = np.array([world.oMi[jid].act(p) for p in centre_line(robot, link)])
+    local = centre_line(robot, link)  # in the joint frame
+    pts = np.array([world.oMi[jid].act(p) for p in local])
+    Ri = world.oMi[jid].rotation
+    y_axes = [Ri @ section_y_axis(robot, link, b - a)
+              for a, b in zip(local[:-1], local[1:], strict=True)]
     arcs = _polyline_arcs(pts)
     s_tip = _arc(pts, target)
     own = [(_arc(pts, p), p, F, M) for j, p, F, M in world.points if j == jid]
     children = [c for c in range(1, model.njoints) if model.parents[c] == jid]
-    child_arc = {c: _arc(pts, world.oMi[c].translation) for c in children}
+    child_arc = {c: _arc(pts, _joint_anchor(model, world, c)) for c in children}
     line = world.lines.get(jid)
     breaks = {0.0, s_tip} | {s for s, *_ in own} | set(child_arc.values()) | set(arcs.tolist())
     cuts = sorted(b for b in breaks if b <= s_tip + 1e-12)
-    y_hint = None
-    if ls.y_axis is not None:
-        lf = model.frames[robot.link_frame_id(link)].placement.rotation
-        y_hint = world.oMi[jid].rotation @ (lf @ ls.y_axis)
     dx = np.zeros(6)
     for s0, s1 in zip(cuts[:-1], cuts[1:], strict=True):
         L = s1 - s0
@@ -291,7 +298,7 @@ def _link_pieces(robot, link, jid, world, target, p_tip, contributions) -> np.nd
             continue
         _, k = _point_at(pts, s0 + 0.5 * L)
         b, _ = _point_at(pts, s1)
-        R = beam_frame_rotation(pts[k + 1] - pts[k], y_hint)
+        R = beam_frame_rotation(pts[k + 1] - pts[k], y_axes[k])
         w = np.zeros(6)
         for s, p, F, M in own:
             if s >= s1 - 1e-12:

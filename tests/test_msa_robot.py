@@ -62,6 +62,28 @@ def test_goncalves_table_iii_msa(planar):
                                                 0, phi], rtol=1e-10, atol=1e-16)
 
 
+def test_msa_timoshenko_shear_closed_form():
+    """msa honours ``shear = true`` (issue 14, item 1; before, it silently returned the
+    Euler–Bernoulli result): a stubby rectangular steel link (20 x 50 mm, 60 mm long) on a
+    rigid, tilted joint, tool compliance in its LOCAL axes against the Timoshenko cantilever
+    (Gere & Timoshenko, §9.11; Cowper 1966: κ = 10(1+ν)/(12+11ν) for a solid rectangle):
+    δ_y = FL³/3EI_z + FL/κGA, δ_z = FL³/3EI_y + FL/κGA; the shear term is 12-18 % here."""
+    from test_vjm import one_link_arm
+
+    L, E, G = 0.06, 2.0e11, 7.7e10
+    robot = one_link_arm(length=L, rpy="0.3 -0.7 1.1", shear=True, section="rectangle")
+    r = stiffkit.cartesian_stiffness(robot, [0.4], method="msa", reference_frame="LOCAL")
+    w, h = 0.02, 0.05
+    A, Iy, Iz = w * h, w * h**3 / 12, h * w**3 / 12
+    nu = E / (2 * G) - 1
+    kappa = 10 * (1 + nu) / (12 + 11 * nu)
+    shear = L / (kappa * G * A)
+    expected = [L**3 / (3 * E * Iz) + shear, L**3 / (3 * E * Iy) + shear]
+    np.testing.assert_allclose(np.diag(r.compliance)[1:3], expected, rtol=1e-10)
+    np.testing.assert_allclose(r.compliance[1, 5], L**2 / (2 * E * Iz), rtol=1e-10)
+    np.testing.assert_allclose(r.compliance[2, 4], -(L**2) / (2 * E * Iy), rtol=1e-10)
+
+
 TWIN = """<robot name="twin">
   <link name="base"/>
   <joint name="ja" type="revolute"><parent link="base"/><child link="arm_a"/>

@@ -26,7 +26,8 @@ import numpy as np
 from .._checks import positive_number
 from ..errors import InputError
 
-__all__ = ["cantilever_compliance", "beam_frame_rotation", "adjoint", "uniform_load_tip"]
+__all__ = ["cantilever_compliance", "beam_frame_rotation", "default_y_axis", "adjoint",
+           "uniform_load_tip"]
 
 
 def cantilever_compliance(
@@ -91,11 +92,32 @@ def uniform_load_tip(length: float, E: float, Iy: float, Iz: float) -> np.ndarra
     return out
 
 
+#: Components of a unit beam direction closer than this [-] count as equal when the default
+#: local y axis is chosen (so that rounding cannot flip the choice).
+_TIE = 1e-9
+
+
+def default_y_axis(direction: np.ndarray) -> np.ndarray:
+    """The coordinate axis most normal to ``direction``: the default local y of a beam [-].
+
+    That is the axis of the smallest ``|component|`` of the unit direction; components equal
+    to within 1e-9 count as equal and the first axis wins (x before y before z), so a beam
+    along z takes x whether its direction reads ``(0, 0, 1)`` or ``(1e-17, 0, 1)``. The
+    coordinates are those of the frame the rule refers to (for a link: the link frame).
+    """
+    d = np.asarray(direction, dtype=float)
+    n = np.linalg.norm(d)
+    if not n > 1e-12 or not np.isfinite(n):
+        raise InputError("a beam needs a positive length")
+    a = np.abs(d / n)
+    return np.eye(3)[int(np.flatnonzero(a <= a.min() + _TIE)[0])]
+
+
 def beam_frame_rotation(direction: np.ndarray, y_hint: np.ndarray | None = None) -> np.ndarray:
     """Rotation whose columns are the beam's local x (along ``direction``), y and z axes.
 
     ``y_hint`` (any vector not parallel to the beam) sets where local y points; by default the
-    coordinate axis most normal to the beam is used.
+    coordinate axis most normal to the beam (:func:`default_y_axis`) is used.
     """
     d = np.asarray(direction, dtype=float)
     n = np.linalg.norm(d)
@@ -103,7 +125,7 @@ def beam_frame_rotation(direction: np.ndarray, y_hint: np.ndarray | None = None)
         raise InputError("a beam needs a positive length")
     x = d / n
     if y_hint is None:
-        y_hint = np.eye(3)[int(np.argmin(np.abs(x)))]
+        y_hint = default_y_axis(x)
     y = np.asarray(y_hint, dtype=float) - np.dot(y_hint, x) * x
     ny = np.linalg.norm(y)
     if ny < 1e-9 * np.linalg.norm(y_hint):

@@ -3,7 +3,10 @@ r"""Method ``msa``: the robot at ``q`` as a frame structure (matrix structural a
 The structure is built from the same description as ``vjm`` (:mod:`stiffkit.links`):
 
 - the base is a clamped node at the world origin; every body is rigid except along its beam
-  centre line, which becomes a chain of 3D Euler–Bernoulli frame elements (:mod:`stiffkit.msa`);
+  centre line, which becomes a chain of 3D frame elements (:mod:`stiffkit.msa`):
+  Euler–Bernoulli, or Timoshenko with the section's shear areas where the spec says
+  ``shear = true``; the section's local y axis follows the link-frame rule of
+  :func:`stiffkit.links.section_y_axis`, so a section turns with its link;
 - every movable joint is a joint element between two coincident nodes (parent side, child
   side) that releases the joint's axis with its spring, and couples the other five directions
   rigidly, or elastically where the spec gives bearing stiffnesses (``tilt``, ``radial``,
@@ -32,7 +35,7 @@ import numpy as np
 
 from ..errors import NotImplementedMethod, SpecError
 from ..frames import LOCAL
-from ..links import centre_line
+from ..links import centre_line, section_y_axis, shear_areas
 from ..robot import Robot
 from ..state import KinematicState
 from .joints import joint_compliances
@@ -72,7 +75,7 @@ class RobotStructure:
 class _Builder:
     def __init__(self):
         self.nodes: list[np.ndarray] = []
-        self.elements: list[tuple] = []  # (a, b, E, G, A, Iy, Iz, J, reference)
+        self.elements: list[tuple] = []  # (a, b, E, G, A, Iy, Iz, J, reference, Ay, Az)
         self.joints: list = []
         self.rigid: list[tuple[int, int]] = []  # (master, slave)
 
@@ -85,16 +88,24 @@ class _Body:
     """The nodes of one rigid body with an optional beam centre line."""
 
     def __init__(self, b: _Builder, root: int, line: np.ndarray | None, section=None,
-                 material=None, y_axis=None):
+                 material=None, y_axes=None, shear=None):
         self.b, self.root, self.section, self.material = b, root, section, material
         self.line = line
-        self.y_axis = y_axis
+        self.y_axes = y_axes  # world direction of the local y of each polyline segment
+        self.shear = (np.inf, np.inf) if shear is None else shear  # shear areas [m²]
         self.line_nodes: list[tuple[float, int]] = []  # (arc, node)
         self.elements: list[int] = []
 
-    def attach_points(self, points: list[np.ndarray]) -> list[int]:
-        """Nodes for ``points`` riding on this body (creates the beam on first call)."""
+    def attach_points(self, points: list[np.ndarray], anchors: list[np.ndarray] | None = None
+                      ) -> list[int]:
+        """Nodes for ``points`` riding on this body (creates the beam on first call).
+
+        Each point rides on the centre line at the point nearest to its ``anchor`` (default:
+        the point itself; a prismatic joint's anchor is its origin fixed in this body, which
+        its slide does not move), through a rigid offset when it lies off the line.
+        """
         b = self.b
+        anchors = points if anchors is None else anchors
         if self.line is None:
             out = []
             for p in points:
@@ -107,7 +118,7 @@ class _Body:
             return out
         pts = self.line
         arcs = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
-        near = [_nearest(pts, arcs, p) for p in points]
+        near = [_nearest(pts, arcs, p) for p in anchors]
         stations = sorted(set(arcs.tolist()) | {s for s, _ in near})
         merged: list[float] = []
         for s in stations:
@@ -125,8 +136,9 @@ class _Body:
         for s in merged[1:]:
             n = b.node(_point_at(pts, arcs, s))
             seg = int(np.clip(np.searchsorted(arcs, s - _TOL) - 1, 0, len(pts) - 2))
-            ref = _reference(pts[seg + 1] - pts[seg], self.y_axis)
-            b.elements.append((prev, n, mat.E, mat.G, sec.area, sec.Iy, sec.Iz, sec.J, ref))
+            ref = _reference(pts[seg + 1] - pts[seg], self.y_axes[seg])
+            b.elements.append((prev, n, mat.E, mat.G, sec.area, sec.Iy, sec.Iz, sec.J, ref,
+                               *self.shear))
             self.elements.append(len(b.elements) - 1)
             self.line_nodes.append((s, n))
             prev = n
@@ -196,7 +208,7 @@ def _point_at(pts, arcs, s) -> np.ndarray:
 
 
 def _reference(direction, y_axis) -> np.ndarray:
-    """The element's local-y reference: the spec's y_axis, or stiffkit's beam convention."""
+    """The element's local-y reference [-]: ``y_axis`` made normal to ``direction``."""
     from ..core.beams import beam_frame_rotation
 
     return beam_frame_rotation(direction, y_axis)[:, 1]
@@ -226,8 +238,10 @@ def build_structure(robot: Robot, state: KinematicState, frame: str, point_loads
     fr = model.frames[fid]
     # what rides on each body: child joints, the result frame, point loads, closure frames
     riders: dict[int, list[tuple[str, object, np.ndarray]]] = {j: [] for j in range(model.njoints)}
+    anchors: dict[int, np.ndarray] = {}  # child joint → its origin fixed in the parent body
     for cj in range(1, model.njoints):
         riders[model.parents[cj]].append(("joint", cj, oMi[cj].translation))
+        anchors[cj] = oMi[model.parents[cj]].act(np.asarray(model.jointPlacements[cj].translation))
     riders[fr.parentJoint].append(("tip", None, state.frame_placement(frame).translation))
     for k, pl in enumerate(point_loads):
         riders[pl.joint_id].append(("load", k, oMi[pl.joint_id].act(np.asarray(pl.point))))
@@ -252,18 +266,21 @@ def build_structure(robot: Robot, state: KinematicState, frame: str, point_loads
         link = beams.get(j)
         if link is not None:
             ls = robot.spec.links[link]
-            line = np.array([oMi[j].act(p) for p in centre_line(robot, link)])
-            y = None
-            if ls.y_axis is not None:
-                lf = model.frames[robot.link_frame_id(link)].placement.rotation
-                y = oMi[j].rotation @ (lf @ ls.y_axis)
-            body = _Body(b, roots[j], line, ls.section, ls.material, y)
+            local = centre_line(robot, link)  # in the joint frame
+            line = np.array([oMi[j].act(p) for p in local])
+            Rj = oMi[j].rotation
+            y = [Rj @ section_y_axis(robot, link, pb - pa)
+                 for pa, pb in zip(local[:-1], local[1:], strict=True)]
+            body = _Body(b, roots[j], line, ls.section, ls.material, y,
+                         shear_areas(robot, link))
         elif j in matrix_links(robot):
             body = _MatrixBody(b, roots[j], robot, matrix_links(robot)[j], oMi[j])
         else:
             body = _Body(b, roots[j], None)
         items = riders[j]
-        nodes = body.attach_points([p for _, _, p in items]) if items else []
+        points = [p for _, _, p in items]
+        ends = [anchors[key] if kind == "joint" else p for kind, key, p in items]
+        nodes = body.attach_points(points, ends) if items else []
         if link is not None:
             line_elements[link] = np.array(body.elements, dtype=int)
         for (kind, key, _), n in zip(items, nodes, strict=True):
@@ -292,12 +309,15 @@ def build_structure(robot: Robot, state: KinematicState, frame: str, point_loads
         b.joints.append(msa.Joint(na, nb, kind, **kw))
     elements = None
     if b.elements:
+        columns = list(zip(*b.elements, strict=True))
+        shear = {}
+        if np.isfinite(columns[9]).any():  # Timoshenko elements (inf: Euler–Bernoulli)
+            shear = {"Ay": np.array(columns[9]), "Az": np.array(columns[10])}
         elements = msa.FrameElements(
-            np.array([[e[0], e[1]] for e in b.elements], dtype=int),
-            E=np.array([e[2] for e in b.elements]), G=np.array([e[3] for e in b.elements]),
-            A=np.array([e[4] for e in b.elements]), Iy=np.array([e[5] for e in b.elements]),
-            Iz=np.array([e[6] for e in b.elements]), J=np.array([e[7] for e in b.elements]),
-            reference=np.array([e[8] for e in b.elements]),
+            np.array([columns[0], columns[1]], dtype=int).T,
+            **{k: np.array(columns[2 + i]) for i, k in enumerate(("E", "G", "A", "Iy", "Iz",
+                                                                   "J"))},
+            reference=np.array(columns[8]), **shear,
         )
     structure = msa.Structure(
         np.array(b.nodes), elements, joints=tuple(b.joints),

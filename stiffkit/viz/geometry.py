@@ -18,7 +18,7 @@ import pinocchio as pin
 
 from ..core.beams import beam_frame_rotation
 from ..errors import SpecError, UrdfError
-from ..links import centre_line, default_beam_end
+from ..links import centre_line, default_beam_end, section_y_axis
 from ..robot import resolve_mesh, warn_missing_meshes
 
 __all__ = ["visual_model", "beam_geometry", "BEAM_PREFIX"]
@@ -78,21 +78,18 @@ def beam_geometry(robot, link: str, *, radius: float | None = None) -> list:
     section = spec.section if spec is not None else None
     if section is not None:
         pts = centre_line(robot, link)
-        y_hint = None
-        if spec.y_axis is not None:
-            y_hint = model.frames[fid].placement.rotation @ spec.y_axis
     else:
         end = default_beam_end(robot, link)
         if end is None:
             return []
         frame = model.frames[fid].placement
         pts = np.array([frame.act(np.zeros(3)), frame.act(end)])
-        y_hint = None
         radius = radius or 0.01 * float(robot.length_scale)
     out = []
     for s in range(len(pts) - 1):
         if np.linalg.norm(pts[s + 1] - pts[s]) < 1e-9:
             continue
+        y_hint = section_y_axis(robot, link, pts[s + 1] - pts[s]) if section else None
         out.append(_segment_object(f"{BEAM_PREFIX}{link}[{s}]", jid, pts[s], pts[s + 1],
                                    section, radius, y_hint))
     return out
