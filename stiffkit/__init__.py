@@ -26,6 +26,7 @@ from .errors import (
     SpecError,
     SpecMissing,
     StiffkitError,
+    StiffnessAccuracyWarning,
     UrdfError,
 )
 from .frames import LOCAL, LOCAL_WORLD_ALIGNED
@@ -79,6 +80,7 @@ __all__ = [
     "SingularStiffness",
     "NotImplementedMethod",
     "JointLimitWarning",
+    "StiffnessAccuracyWarning",
     "LoadedInstability",
     "LoadedNotConverged",
     "identify_joint_stiffness",

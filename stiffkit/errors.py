@@ -26,6 +26,7 @@ __all__ = [
     "MissingExtra",
     "JointLimitWarning",
     "ClosureIgnoredWarning",
+    "StiffnessAccuracyWarning",
 ]
 
 
@@ -128,3 +129,9 @@ class ClosureIgnoredWarning(UserWarning):
 
 class JointLimitWarning(UserWarning):
     """A configuration lies outside the joint limits of the URDF (a warning, not an error)."""
+
+
+class StiffnessAccuracyWarning(UserWarning):
+    """``K = C⁻¹`` loses digits: the compliance is so ill-conditioned (and the method knows no
+    factor of it to invert instead) that the estimated relative error of ``K`` exceeds 1e-8.
+    The message gives the estimate; ``CartesianStiffness.stiffness_error`` holds it."""

@@ -26,12 +26,13 @@ Joint bearings
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 import pinocchio as pin
 
 from .core.beams import beam_frame_rotation, cantilever_compliance, default_y_axis
+from .core.compliance import psd_factor
 from .errors import SpecError
 from .link_matrix import matrix_element, matrix_links
 from .robot import Robot
@@ -75,6 +76,13 @@ class Element:
     compliance: np.ndarray
     length: float = 0.0
     start: np.ndarray | None = None
+
+    @cached_property
+    def factor(self) -> np.ndarray:
+        """``L`` with ``compliance = L Lᵀ`` (6, r) (:func:`stiffkit.core.compliance.psd_factor`)."""
+        L = psd_factor(self.compliance)
+        L.setflags(write=False)
+        return L
 
 
 def primary_link_frame(robot: Robot, joint_id: int) -> int:

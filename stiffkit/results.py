@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from ._arrays import readonly as _readonly
-from .core.compliance import stiffness_from_compliance
-from .errors import SingularStiffness
+from .core.compliance import ERROR_WARN, stiffness_from_compliance, stiffness_from_factor
+from .errors import SingularStiffness, StiffnessAccuracyWarning
 
 __all__ = ["CartesianStiffness", "Deflection", "UNITS"]
 
@@ -23,6 +24,11 @@ UNITS = {
 }
 
 
+
+
+def _digits(error: float) -> int:
+    """Correct significant digits for a relative error."""
+    return max(0, int(np.floor(-np.log10(error))))
 
 
 @dataclass(frozen=True)
@@ -49,6 +55,15 @@ class CartesianStiffness:
         Robot name.
     details : dict
         Method-specific extras (e.g. the joint compliances used).
+    factor : ndarray (6, m) or None
+        A factor ``A`` of the compliance, ``C = A Aᵀ``, from which ``K`` is computed
+        (:func:`stiffkit.core.compliance.stiffness_from_factor`: it keeps its digits however
+        widely the stiffnesses spread); set by ``joints`` and ``vjm`` where ``C`` is
+        ill-conditioned (:func:`stiffkit.core.compliance.rank_and_error`), else None.
+    stiffness_error : float or None
+        Estimated relative error of ``K`` [-] (normwise, angular rows scaled by the robot's
+        length; :func:`stiffkit.core.compliance.rank_and_error`); None when not estimated.
+        Reading ``stiffness`` issues a :class:`StiffnessAccuracyWarning` above 1e-8.
     """
 
     compliance: np.ndarray
@@ -59,6 +74,8 @@ class CartesianStiffness:
     method: str
     robot: str = ""
     details: dict = field(default_factory=dict, compare=False, repr=False)
+    factor: np.ndarray | None = field(default=None, kw_only=True, compare=False, repr=False)
+    stiffness_error: float | None = field(default=None, kw_only=True, compare=False)
     _K: np.ndarray | None = field(init=False, default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -67,10 +84,16 @@ class CartesianStiffness:
             raise ValueError(f"compliance must be 6x6, got {C.shape}")
         object.__setattr__(self, "compliance", C)
         object.__setattr__(self, "q", _readonly(self.q))
+        if self.factor is not None:
+            object.__setattr__(self, "factor", _readonly(self.factor))
         if self.rank == 6:
             # a loaded tangent compliance is non-symmetric under a world-fixed moment: keep it
-            K = (np.linalg.inv(C) if self.details.get("loaded")
-                 else stiffness_from_compliance(C))
+            if self.details.get("loaded"):
+                K = np.linalg.inv(C)
+            elif self.factor is not None:
+                K = stiffness_from_factor(self.factor)
+            else:
+                K = stiffness_from_compliance(C)
             object.__setattr__(self, "_K", _readonly(K))
 
     @property
@@ -93,6 +116,13 @@ class CartesianStiffness:
                 rank=self.rank,
                 compliance=self.compliance,
             )
+        if self.stiffness_error is not None and self.stiffness_error > ERROR_WARN:
+            warnings.warn(
+                f"the Cartesian stiffness at {self.frame!r} (method {self.method!r}) is "
+                f"inverted from an ill-conditioned compliance: estimated relative error "
+                f"{self.stiffness_error:.1e} (about {_digits(self.stiffness_error)} correct "
+                "digits); method 'joints' or 'vjm' invert a factor of C and keep them",
+                StiffnessAccuracyWarning, stacklevel=2)
         return self._K
 
     def to_dict(self) -> dict[str, Any]:

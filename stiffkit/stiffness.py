@@ -13,7 +13,7 @@ import warnings
 
 import numpy as np
 
-from .core.compliance import compliance_rank
+from .core.compliance import rank_and_error
 from .errors import ClosureIgnoredWarning, InputError, NotImplementedMethod
 from .frames import LOCAL_WORLD_ALIGNED, as_reference_frame
 from .methods import METHODS, PLANNED
@@ -67,10 +67,14 @@ def _compute(robot: Robot, q, frame, method, reference_frame, mesh=None):
     state = KinematicState(robot, q)
     C, c, J, details = fn(robot, state, frame, rf, **options)
     details["_state"] = state
+    factor = details.pop("factor", None)
+    rank, error, from_factor = rank_and_error(C, robot.length_scale, factor)
     details = dict(details, joint_compliance=c, jacobian=J, joint_names=robot.joint_names)
     result = CartesianStiffness(
         compliance=C,
-        rank=compliance_rank(C, robot.length_scale),
+        rank=rank,
+        factor=factor if from_factor else None,
+        stiffness_error=error if rank == 6 else None,
         frame=frame,
         reference_frame=rf,
         q=state.q,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.compliance import inverse_stiffness, joint_cartesian_compliance
+from ..core.compliance import inverse_stiffness, joint_cartesian_compliance, joint_factor
 from ..errors import NotImplementedMethod, SpecMissing
 from ..robot import Robot
 from ..state import KinematicState
@@ -49,7 +49,8 @@ def joint_compliances(robot: Robot, *, allow_free: bool = False) -> np.ndarray:
 
 
 def joints_compliance(robot: Robot, state: KinematicState, frame: str, reference_frame: str):
-    """``C = J K_θ⁻¹ Jᵀ`` at ``frame`` in ``reference_frame``; returns (C, c, J, details)."""
+    """``C = J K_θ⁻¹ Jᵀ`` at ``frame`` in ``reference_frame``; returns (C, c, J, details),
+    ``details["factor"]`` the factor ``J K_θ^{-1/2}`` of C (rank and K are computed from it)."""
     c = joint_compliances(robot)
     J = state.frame_jacobian(frame, reference_frame)
-    return joint_cartesian_compliance(J, c), c, J, {}
+    return joint_cartesian_compliance(J, c), c, J, {"factor": joint_factor(J, c)}

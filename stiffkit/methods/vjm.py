@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.compliance import joint_cartesian_compliance
+from ..core.compliance import joint_cartesian_compliance, joint_factor
 from ..frames import LOCAL
 from ..links import compliant_elements, element_transform
 from ..robot import Robot
@@ -23,11 +23,14 @@ __all__ = ["vjm_compliance"]
 
 
 def vjm_compliance(robot: Robot, state: KinematicState, frame: str, reference_frame: str):
-    """``C`` at ``frame``; ``details["elements"]`` holds each element's ``X_e C_e X_eᵀ``."""
+    """``C`` at ``frame``; ``details["elements"]`` holds each element's ``X_e C_e X_eᵀ``,
+    ``details["factor"]`` a factor ``[J K_θ^{-1/2}, X_e L_e, ...]`` of C (``C_e = L_e L_eᵀ``:
+    rank and K are computed from it)."""
     c = joint_compliances(robot)
     J = state.frame_jacobian(frame, reference_frame)
     contributions: dict[str, np.ndarray] = {}
     C = joint_cartesian_compliance(J, c)
+    factor = [joint_factor(J, c)]
     oMf = state.frame_placement(frame)
     local = reference_frame == LOCAL
     for e in compliant_elements(robot, frame):
@@ -36,4 +39,5 @@ def vjm_compliance(robot: Robot, state: KinematicState, frame: str, reference_fr
         Ce = 0.5 * (Ce + Ce.T)
         contributions[e.name] = Ce
         C = C + Ce
-    return C, c, J, {"elements": contributions}
+        factor.append(X @ e.factor)
+    return C, c, J, {"elements": contributions, "factor": np.hstack(factor)}
