@@ -16,6 +16,33 @@ Compliance ellipsoid
 Directional stiffness
     :math:`k(u) = 1 / (u^T C_{tt} u)` [N/m]: the force along unit ``u`` per unit displacement
     along ``u`` when the force acts along ``u``.
+
+Rigid directions (rank deficiency)
+    A direction that no compliance reaches (a planar arm normal to its plane, a rigid joint,
+    the stretched arm along itself) is *infinitely stiff*, not zero: its eigenvalue of
+    :math:`C_{tt}` (or :math:`C_{rr}`) is 0. An eigenvalue at or below :data:`RIGID_RTOL`
+    times the block's largest counts as exactly 0 — rounding of the compliance is of order
+    :math:`10^{-16}\lambda_{max}`, so what lies below that cut is noise or cannot be told
+    from it (it would read as ~1e28 N/m) — and every index follows from it:
+
+    ===================  ============================================================
+    ``k_min``            :math:`1/\lambda_{max}`: the softest direction, finite as long
+                         as any direction is compliant (``inf`` only if all are rigid)
+    ``k_max``            :math:`1/\lambda_{min}`; ``inf`` when a direction is rigid
+    ``k_mean``           :math:`3/\mathrm{tr}\,C_{tt}`, the harmonic mean of the three
+                         principal stiffnesses (a rigid one adds :math:`1/k = 0`)
+    ``condition``        ``k_max / k_min``; ``inf`` when a direction is rigid (the ratio
+                         over the whole space; the compliant directions alone are read
+                         from :func:`principal_compliance`)
+    ``compliance_max``   :math:`\lambda_{max}` [m/N] (0 when all are rigid)
+    ``kr_*``             the same for :math:`C_{rr}` [N·m/rad]
+    directional          ``inf`` where :math:`u^T C_{tt} u \le` ``RIGID_RTOL``
+                         :math:`\lambda_{max}`
+    ellipsoids           compliance: semi-axis 0 along a rigid direction (a flat
+                         ellipsoid); stiffness: unbounded, so it raises
+                         :class:`~stiffkit.errors.SingularStiffness`, as do
+                         :func:`force_stiffness` and :func:`moment_stiffness`
+    ===================  ============================================================
 """
 
 from __future__ import annotations
@@ -38,7 +65,12 @@ __all__ = [
     "scalar_indices",
     "payload_deflection",
     "INDEX_UNITS",
+    "RIGID_RTOL",
 ]
+
+#: An eigenvalue of a 3x3 compliance block at or below this fraction of the block's largest is a
+#: rigid direction (compliance 0, stiffness inf); see the module docstring.
+RIGID_RTOL = 1e-12
 
 #: Units of the scalar indices of :func:`scalar_indices`.
 INDEX_UNITS = {
@@ -68,12 +100,12 @@ def rotational_compliance(C) -> np.ndarray:
 def _inverse_spd(M: np.ndarray, what: str, unit: str) -> np.ndarray:
     eig = np.linalg.eigvalsh(M)
     top = eig[..., -1:]
-    bad = ~(eig[..., 0] > 1e-12 * np.maximum(top[..., 0], np.finfo(float).tiny))
+    bad = ~(eig[..., 0] > RIGID_RTOL * np.maximum(top[..., 0], np.finfo(float).tiny))
     if np.any(bad):
         raise SingularStiffness(
             f"{what} does not exist: the {unit} compliance block is singular at "
-            f"{int(np.sum(bad))} sample(s) (a direction with no compliance); use the compliance "
-            "block instead"
+            f"{int(np.sum(bad))} sample(s) (a rigid direction, infinitely stiff); use the "
+            "compliance block or the scalar indices (k_max = inf there) instead"
         )
     K = np.linalg.inv(M)
     return 0.5 * (K + np.swapaxes(K, -1, -2))
@@ -91,27 +123,38 @@ def moment_stiffness(C) -> np.ndarray:
 
 
 def directional_stiffness(C, direction) -> np.ndarray:
-    """``1 / (uᵀ C_tt u)`` [N/m] along ``direction`` (normalised), shape (...)."""
+    """``1 / (uᵀ C_tt u)`` [N/m] along ``direction`` (normalised), shape (...); ``inf`` along a
+    rigid direction, where ``uᵀ C_tt u <= RIGID_RTOL · λ_max(C_tt)`` (module docstring)."""
     u = np.asarray(direction, dtype=float)
     n = np.linalg.norm(u)
     if u.shape != (3,) or not np.isfinite(n) or n == 0:
         raise InputError(f"direction must be 3 finite numbers, not all zero; got {direction!r}")
     u = u / n
-    c = np.einsum("i,...ij,j->...", u, translational_compliance(C), u)
+    M = translational_compliance(C)
+    c = np.einsum("i,...ij,j->...", u, M, u)
+    top = np.linalg.eigvalsh(0.5 * (M + np.swapaxes(M, -1, -2)))[..., -1]
+    ok = c > RIGID_RTOL * np.maximum(top, 0.0)
     with np.errstate(divide="ignore"):
-        return np.where(c > 0, 1.0 / np.where(c > 0, c, 1.0), np.inf)
+        return np.where(ok, 1.0 / np.where(ok, c, 1.0), np.inf)
 
 
 def principal_compliance(C, block: str = "translation") -> tuple[np.ndarray, np.ndarray]:
     """Eigenvalues (ascending) [m/N or rad/(N·m)] and unit eigenvectors (columns) of a block.
 
-    ``block`` is ``"translation"`` (C_tt) or ``"rotation"`` (C_rr).
+    ``block`` is ``"translation"`` (C_tt) or ``"rotation"`` (C_rr). Eigenvalues at or below
+    :data:`RIGID_RTOL` times the largest are returned as exactly 0 (rigid directions).
     """
     if block not in ("translation", "rotation"):
         raise InputError(f"block must be 'translation' or 'rotation', got {block!r}")
     M = translational_compliance(C) if block == "translation" else rotational_compliance(C)
     vals, vecs = np.linalg.eigh(0.5 * (M + np.swapaxes(M, -1, -2)))
-    return np.clip(vals, 0.0, None), vecs
+    return _rigid_to_zero(vals), vecs
+
+
+def _rigid_to_zero(vals: np.ndarray) -> np.ndarray:
+    """Ascending eigenvalues (..., 3) with the rigid ones (<= RIGID_RTOL · largest) set to 0."""
+    vals = np.clip(vals, 0.0, None)
+    return np.where(vals > RIGID_RTOL * vals[..., -1:], vals, 0.0)
 
 
 @dataclass(frozen=True)
@@ -151,9 +194,10 @@ def compliance_ellipsoid(C, *, block: str = "translation", stiffness: bool = Fal
         raise InputError("compliance_ellipsoid takes one 6x6 compliance")
     vals, vecs = principal_compliance(C, block)
     if stiffness:
-        if vals[0] <= 1e-12 * vals[-1]:
+        if not vals[0] > 0:
             raise SingularStiffness(f"the {block} stiffness ellipsoid is unbounded: the "
-                                    f"{block} compliance block is singular")
+                                    f"{block} compliance block is singular (a rigid, "
+                                    "infinitely stiff direction); draw the compliance ellipsoid")
         radii = (1.0 / vals)[::-1]
         vecs = vecs[:, ::-1]
         unit = "N/m" if block == "translation" else "N·m/rad"
@@ -236,7 +280,9 @@ def scalar_indices(C) -> dict[str, np.ndarray]:
     (``1/λ`` of C_tt; ``k_mean`` is 3 / tr(C_tt), the harmonic mean); ``condition``:
     ``k_max / k_min``; ``kr_*``: the same for rotations under a pure moment;
     ``compliance_max``: the largest displacement per unit force [m/N].
-    A singular block gives ``k_min = 0`` and ``condition = inf`` (no error: maps keep going).
+    A rigid direction (an eigenvalue at or below :data:`RIGID_RTOL` times the block's largest)
+    is infinitely stiff: ``k_max = inf`` and ``condition = inf``, while ``k_min`` stays the
+    finite softest stiffness (module docstring; no error, so maps keep going).
     """
     C = _as_compliance(C)
     lead = C.shape[:-2]
@@ -246,7 +292,7 @@ def scalar_indices(C) -> dict[str, np.ndarray]:
     blocks = flat[:, _BLOCKS.ravel()].reshape(m, 2, 9)  # (m, block, entry)
     E = np.ascontiguousarray(blocks[:, :, _SYM3_ENTRIES].transpose(2, 1, 0)).reshape(9, 2 * m)
     vals = _sym3_eigvals_rows(E, blocks.transpose(1, 0, 2).reshape(2 * m, 9))
-    vals = np.clip(vals, 0.0, None).reshape(2, m, 3)
+    vals = _rigid_to_zero(vals).reshape(2, m, 3)
     out = {}
     for b, (prefix, cname) in enumerate((("k", "compliance_max"), ("kr", "compliance_rot_max"))):
         v = vals[b]
@@ -254,11 +300,10 @@ def scalar_indices(C) -> dict[str, np.ndarray]:
         low = v[:, 0]
         with np.errstate(divide="ignore", invalid="ignore"):
             kmin = np.where(top > 0, 1.0 / np.where(top > 0, top, 1.0), np.inf)
-            ok = low > 1e-12 * top
+            ok = low > 0  # no rigid direction
             kmax = np.where(ok, 1.0 / np.where(ok, low, 1.0), np.inf)
             tr = (v[:, 0] + v[:, 1]) + v[:, 2]
             kmean = np.where(tr > 0, 3.0 / np.where(tr > 0, tr, 1.0), np.inf)
-        kmin = np.where(ok, kmin, 0.0)
         out[f"{prefix}_min"] = kmin.reshape(lead)
         out[f"{prefix}_max"] = kmax.reshape(lead)
         out[f"{prefix}_mean"] = kmean.reshape(lead)

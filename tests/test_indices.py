@@ -66,13 +66,88 @@ def test_force_stiffness_is_not_the_ktt_block(ur5):
     assert gap.min() > -1e-6 * gap.max() and gap.max() > 1e-3 * np.abs(Kf).max()
 
 
+def _planar_2r_eigenvalues(q1, q2, L=0.3, k=1000.0):
+    """Closed form of the planar 2R arm's in-plane C_tt (joints only, equal springs k [N·m/rad],
+    links L [m]): C = (1/k)(j1 j1ᵀ + j2 j2ᵀ) with j_i = ẑ × (tip − joint_i), so
+    tr C = (|p|² + L²)/k with |p|² = 2L²(1 + cos q2), det C = (L² sin q2)²/k² (the 2D cross
+    product j1 × j2 = L² sin q2); λ± = (tr ± √(tr² − 4 det))/2 [m/N]. The third, along z, is 0
+    (the joints hold the arm rigidly out of its plane)."""
+    tr = (2 * L**2 * (1 + np.cos(q2)) + L**2) / k
+    det = (L**2 * np.sin(q2)) ** 2 / k**2
+    root = np.sqrt(tr**2 - 4 * det)
+    return (tr - root) / 2, (tr + root) / 2
+
+
+def test_planar_2r_rank_deficient_indices_closed_form(planar):
+    """Issue 14, item 3: at rank deficiency a rigid direction is infinitely stiff, not zero.
+    Planar 2R (joints only) at q = (0.3, 1.2): eig(C_tt) = (0, 2.25e-5, 3.13e-4) m/N from the
+    closed form, so k_min = 1/λ+ ≈ 3.2e3 N/m (it was 0), k_max = inf, condition = inf,
+    k_mean = 3 / tr; about the joint axes the rotational block is (0, 0, 2/k): kr_min =
+    k/2 = 500 N·m/rad, kr_max = inf; stiffness along z is inf, along the in-plane principal
+    directions 1/λ±; the compliance ellipsoid is flat (radius 0 along z). Also batched over
+    a grid of poses."""
+    q = np.array([0.3, 1.2])
+    C = stiffkit.cartesian_stiffness(planar, q).compliance
+    lo, hi = _planar_2r_eigenvalues(*q)
+    np.testing.assert_allclose([lo, hi], [2.25e-5, 3.13e-4], rtol=2e-3)  # the issue's numbers
+    vals, vecs = indices.principal_compliance(C)
+    assert vals[0] == 0.0
+    np.testing.assert_allclose(vals[1:], [lo, hi], rtol=1e-12)
+    s = indices.scalar_indices(C)
+    np.testing.assert_allclose(s["k_min"], 1 / hi, rtol=1e-12)
+    np.testing.assert_allclose(s["k_min"], 3197.7, rtol=1e-4)
+    np.testing.assert_allclose(s["k_mean"], 3 / (lo + hi), rtol=1e-12)
+    np.testing.assert_allclose(s["compliance_max"], hi, rtol=1e-12)
+    assert np.isinf(s["k_max"]) and np.isinf(s["condition"])
+    np.testing.assert_allclose([s["kr_min"], s["kr_mean"]], [500.0, 1500.0], rtol=1e-12)
+    assert np.isinf(s["kr_max"]) and np.isinf(s["condition_rot"])
+    assert np.isinf(indices.directional_stiffness(C, [0, 0, 1]))
+    for v, u in zip(vals[1:], vecs[:, 1:].T, strict=True):
+        np.testing.assert_allclose(indices.directional_stiffness(C, u), 1 / v, rtol=1e-12)
+    e = indices.compliance_ellipsoid(C)
+    assert e.radii[0] == 0.0 and abs(e.rotation[2, 0]) == pytest.approx(1.0, abs=1e-12)
+    with pytest.raises(stiffkit.SingularStiffness, match="rigid"):
+        indices.compliance_ellipsoid(C, stiffness=True)
+    # batched over a grid of poses (away from the stretched q2 = 0, where λ- = 0 too)
+    q1, q2 = np.meshgrid(np.linspace(-3, 3, 7), np.linspace(0.2, 2.9, 6))
+    Cs = np.stack([stiffkit.cartesian_stiffness(planar, [a, b]).compliance
+                   for a, b in zip(q1.ravel(), q2.ravel(), strict=True)])
+    s = indices.scalar_indices(Cs)
+    lo, hi = _planar_2r_eigenvalues(q1.ravel(), q2.ravel())
+    np.testing.assert_allclose(s["k_min"], 1 / hi, rtol=1e-11)
+    np.testing.assert_allclose(s["k_mean"], 3 / (lo + hi), rtol=1e-11)
+    assert np.isinf(s["k_max"]).all() and np.isinf(s["condition"]).all()
+
+
+def test_rounding_along_a_singular_direction_is_rigid(ur5):
+    """Issue 14, item 3: the stretched-up UR5 (joints only) has two translational directions
+    no joint reaches; C_tt carries 1e-29..1e-28 m/N of rounding there, which read as 6e28 N/m
+    of directional stiffness. Now: inf (rigid) along them, and along z (the arm itself), and
+    the finite 1/λ_max along the one compliant direction (λ_max from LAPACK's eigh)."""
+    C = stiffkit.cartesian_stiffness(ur5, [0, -np.pi / 2, 0, -np.pi / 2, 0, 0]).compliance
+    w, V = np.linalg.eigh(C[:3, :3])
+    assert 0 < w[0] < 1e-27 and w[2] > 1e-6  # the noise this test is about
+    for u in (V[:, 0], V[:, 1], [0, 0, 1]):
+        assert np.isinf(indices.directional_stiffness(C, u))
+    np.testing.assert_allclose(indices.directional_stiffness(C, V[:, 2]), 1 / w[2], rtol=1e-12)
+    vals, _ = indices.principal_compliance(C)
+    np.testing.assert_array_equal(vals[:2], 0.0)
+    s = indices.scalar_indices(C)
+    np.testing.assert_allclose(s["k_min"], 1 / w[2], rtol=1e-9)
+    np.testing.assert_allclose(s["k_mean"], 3 / w[2], rtol=1e-9)
+    assert np.isinf(s["k_max"])
+
+
 def test_batched_and_singular(planar):
-    """Batched over samples; a singular block gives k_min = 0, not an error, in the indices,
-    while asking for its inverse raises SingularStiffness."""
+    """Batched over samples; a singular block gives finite k_min and k_max = inf, not an
+    error, in the indices, while asking for its inverse raises SingularStiffness."""
     C = np.stack([stiffkit.cartesian_stiffness(planar, [t, 0.5]).compliance
                   for t in (0.1, 0.2, 0.3)])
     s = indices.scalar_indices(C)
-    assert s["k_min"].shape == (3,) and np.all(s["k_min"] == 0.0)
+    lo, hi = _planar_2r_eigenvalues(0.0, 0.5)  # q1 turns the arm only
+    assert s["k_min"].shape == (3,)
+    np.testing.assert_allclose(s["k_min"], 1 / hi, rtol=1e-12)
+    assert np.isinf(s["k_max"]).all()
     with pytest.raises(stiffkit.SingularStiffness, match="singular at 3 sample"):
         indices.force_stiffness(C)
     np.testing.assert_allclose(indices.payload_deflection(C[0], 2.0),

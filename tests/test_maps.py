@@ -402,6 +402,37 @@ def test_summary_against_numpy(ur5, planar):
         map_summary(ds, indices=["stiffness"])
 
 
+def test_planar_map_k_min_closed_form_and_plot_not_flat(planar, tmp_path):
+    """Issue 14, item 3: the planar 2R map (joints only; its z direction is rigid) has the
+    finite softest stiffness k_min = 1/λ+ of the closed-form in-plane C_tt in every sample
+    (it was 0 everywhere) and k_max = inf; the default map-plot (index k_min) colours the
+    tool positions and the grid slice by those values — not one flat colour."""
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from test_indices import _planar_2r_eigenvalues
+
+    from stiffkit.maps.plots import plot_map
+
+    ds = stiffness_map(planar, GridSampler([13, 11]), progress=False)
+    q = ds["q"].values
+    _, hi = _planar_2r_eigenvalues(q[:, 0], q[:, 1])
+    np.testing.assert_allclose(ds.k_min.values, 1 / hi, rtol=1e-11)
+    assert np.isinf(ds.k_max.values).all()
+    table = map_summary(ds, indices=["k_min"])
+    assert table.loc["k_min", "n_finite"] == 143 and table.loc["k_min", "n_inf"] == 0
+    fig = plot_map(ds)  # the default index
+    drawn = [c.get_array() for ax in fig.axes for c in ax.collections
+             if c.get_array() is not None and np.size(c.get_array()) == 143]
+    assert len(drawn) == 2  # the positions and the grid slice (two joints: every sample)
+    for values in drawn:
+        v = np.ma.filled(values, np.nan)
+        assert np.isfinite(v).all() and v.max() > 3 * v.min()
+    plt.close(fig)
+
+
 # ------------------------------------------------------------------------------ CLI
 def _cli(argv):
     """Run a map subcommand as ``stiffkit.cli.main`` does (StiffkitError → exit code 2)."""

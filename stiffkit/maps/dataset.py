@@ -56,13 +56,15 @@ COMPONENTS = "x, y, z, rx, ry, rz"
 #: One-line meaning of every scalar index (``long_name`` attributes).
 INDEX_DESCRIPTIONS = {
     "k_min": "smallest translational stiffness under a pure force",
-    "k_max": "largest translational stiffness under a pure force",
+    "k_max": "largest translational stiffness under a pure force (inf: a rigid direction)",
     "k_mean": "harmonic-mean translational stiffness, 3 / tr(C_tt)",
-    "condition": "translational stiffness condition number k_max / k_min",
+    "condition": "translational stiffness condition number k_max / k_min (inf: a rigid "
+                 "direction)",
     "kr_min": "smallest rotational stiffness under a pure moment",
-    "kr_max": "largest rotational stiffness under a pure moment",
+    "kr_max": "largest rotational stiffness under a pure moment (inf: a rigid direction)",
     "kr_mean": "harmonic-mean rotational stiffness, 3 / tr(C_rr)",
-    "condition_rot": "rotational stiffness condition number kr_max / kr_min",
+    "condition_rot": "rotational stiffness condition number kr_max / kr_min (inf: a rigid "
+                     "direction)",
     "compliance_max": "largest displacement per unit force",
     "compliance_rot_max": "largest rotation per unit moment",
 }

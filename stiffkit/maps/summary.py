@@ -1,8 +1,9 @@
 """Global indices over a map: statistics and histograms of the scalar indices.
 
-Statistics are taken over the samples where an index is finite: a singular block gives
-``k_max = inf`` or ``condition = inf`` (see :func:`stiffkit.indices.scalar_indices`), and those
-samples are counted (``n_inf``) rather than averaged.
+Statistics are taken over the samples where an index is finite: a rigid direction (a singular
+compliance block) gives ``k_max = inf`` and ``condition = inf`` while ``k_min``, the softest
+stiffness, stays finite (the convention of :mod:`stiffkit.indices`); infinite samples are
+counted (``n_inf``) rather than averaged.
 """
 
 from __future__ import annotations

@@ -69,8 +69,10 @@ A `GridSampler` puts the samples on a full grid (the last joint varies fastest),
 sliced. The planar 2R arm of Gonçalves et al. (2016) over both joint angles, with joint springs
 and link beams (`vjm`): `k_min` depends on the elbow angle only, since the shoulder turns the
 whole arm. With joint springs only (`joints`) the planar arm has no compliance along z at all:
-its translational compliance block is singular, so `k_max` is infinite and `k_min` is 0 at every
-sample — the summary counts such samples (`n_inf`) instead of averaging them.
+the joints hold it rigidly out of its plane. A rigid direction is infinitely stiff, so `k_max`
+is infinite at every sample — the summary counts such samples (`n_inf`) instead of averaging
+them — while `k_min`, the softest in-plane stiffness $1/\lambda_{max}(C_{tt})$, stays finite
+(the convention of `stiffkit.indices` for rank-deficient compliances).
 """),
 ("code", r"""
 planar = stiffkit.load_robot("planar_2r")
@@ -79,6 +81,7 @@ joints_only = stiffness_map(planar, GridSampler([61, 61]), method="joints", prog
 columns = ["unit", "n_finite", "n_inf", "min", "max"]
 print("vjm:\n", map_summary(grid, indices=["k_min", "k_max"])[columns])
 print("joints:\n", map_summary(joints_only, indices=["k_min", "k_max"])[columns])
+assert np.isinf(joints_only.k_max.values).all() and np.isfinite(joints_only.k_min.values).all()
 plot_grid_slice(grid, "k_min")
 plt.show()
 """),
