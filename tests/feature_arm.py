@@ -123,9 +123,10 @@ material = "aluminium"
 section = { shape = "rectangle", width = 0.04, height = 0.025 }
 points = [[0, 0, 0], [0.03, 0.25, 0.1]]
 
-[links.link4]                   # default beam to the tool frame
+[links.link4]                   # the tool frame lies off this centre line
 material = "steel"
 section = { shape = "box", width = 0.03, height = 0.05, wall = 0.003 }
+points = [[0, 0, 0], [0.05, 0.03, 0.2]]
 shear = true
 
 [tip]

@@ -244,7 +244,9 @@ def _opensees_arm(robot, q):
     rigid.append((c3, start))
     end = beam("link3b", points("link3b"), start)
     c4 = joint("j4", end)
-    tip = beam("link4", [data.oMi[4].translation, oMf("tool").translation], c4)
+    end = beam("link4", points("link4"), c4)
+    tip = node(oMf("tool").translation)  # the tool rides off the centre line, at its end
+    rigid.append((end, tip))
     as_list = [{k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in d.items()}
                for d in elements]
     sp = [{k: (np.asarray(v).tolist() if k in ("x", "y") else v) for k, v in d.items()}
