@@ -17,6 +17,42 @@ from pathlib import Path
 
 import pytest
 
+#: The start of a peer script: read the JSON model, 3D model with six DOFs per node, ``nodes``.
+NODES = r"""
+import json, sys
+import openseespy.opensees as ops
+
+m = json.load(sys.stdin)
+ops.wipe()
+ops.model("basic", "-ndm", 3, "-ndf", 6)
+for i, xyz in enumerate(m["nodes"]):
+    ops.node(i, *xyz)
+"""
+
+#: Frame elements of ``elements``: ``ElasticTimoshenkoBeam`` where shear areas ``Avy``, ``Avz``
+#: are given, else ``elasticBeamColumn``; local x-z plane from ``vecxz``.
+ELEMENTS = r"""
+for e, el in enumerate(m["elements"]):
+    ops.geomTransf("Linear", e, *el["vecxz"])
+    if "Avy" in el:
+        ops.element("ElasticTimoshenkoBeam", e, el["a"], el["b"], el["E"], el["G"], el["A"],
+                    el["J"], el["Iy"], el["Iz"], el["Avy"], el["Avz"], e)
+    else:
+        ops.element("elasticBeamColumn", e, el["a"], el["b"], el["A"], el["E"], el["G"],
+                    el["J"], el["Iy"], el["Iz"], e)
+"""
+
+
+#: A linear static analysis: exact constraints (Transformation handler), UmfPack.
+STATIC = r"""
+ops.constraints("Transformation")
+ops.numberer("RCM")
+ops.system("UmfPack")
+ops.algorithm("Linear")
+ops.integrator("LoadControl", 1.0)
+ops.analysis("Static")
+"""
+
 
 def run_opensees(script: str, model) -> dict:
     """The JSON result of ``script`` run on ``model`` (a JSON-ready object)."""

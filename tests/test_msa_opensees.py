@@ -9,7 +9,7 @@ joint springs ``zeroLength`` elements, line loads ``eleLoad -beamUniform``.
 """
 
 import numpy as np
-from opensees_peer import run_opensees
+from opensees_peer import ELEMENTS, NODES, STATIC, run_opensees
 
 from stiffkit.msa import (
     Analysis,
@@ -22,25 +22,10 @@ from stiffkit.msa import (
     UniformLoad,
 )
 
-OPENSEES_SCRIPT = r"""
-import json, sys
-import openseespy.opensees as ops
-
-m = json.load(sys.stdin)
-ops.wipe()
-ops.model("basic", "-ndm", 3, "-ndf", 6)
-for i, xyz in enumerate(m["nodes"]):
-    ops.node(i, *xyz)
+OPENSEES_SCRIPT = NODES + r"""
 for node, mask in m["fix"]:
     ops.fix(node, *mask)
-for e, el in enumerate(m["elements"]):
-    ops.geomTransf("Linear", e, *el["vecxz"])
-    if "Avy" in el:
-        ops.element("ElasticTimoshenkoBeam", e, el["a"], el["b"], el["E"], el["G"], el["A"],
-                    el["J"], el["Iy"], el["Iz"], el["Avy"], el["Avz"], e)
-    else:
-        ops.element("elasticBeamColumn", e, el["a"], el["b"], el["A"], el["E"], el["G"],
-                    el["J"], el["Iy"], el["Iz"], e)
+""" + ELEMENTS + r"""
 for retained, constrained, dofs in m["equal"]:
     ops.equalDOF(retained, constrained, *dofs)
 for k, (a, b, stiffness, direction) in enumerate(m["springs"]):
@@ -52,12 +37,7 @@ for node, wrench in m["loads"]:
     ops.load(node, *wrench)
 for e, (wx, wy, wz) in m["uniform"]:
     ops.eleLoad("-ele", e, "-type", "-beamUniform", wy, wz, wx)
-ops.constraints("Transformation")
-ops.numberer("RCM")
-ops.system("UmfPack")
-ops.algorithm("Linear")
-ops.integrator("LoadControl", 1.0)
-ops.analysis("Static")
+""" + STATIC + r"""
 if ops.analyze(1) != 0:
     raise SystemExit("OpenSees analysis failed")
 ops.reactions()

@@ -12,7 +12,7 @@ import feature_arm
 import numpy as np
 import pinocchio as pin
 import pytest
-from opensees_peer import run_opensees
+from opensees_peer import ELEMENTS, NODES, STATIC, run_opensees
 
 import stiffkit
 
@@ -111,24 +111,9 @@ tilt = 2.0e6
 """, """stiffness = 5.0e6               # N/m (prismatic)
 """)
 
-OPENSEES_SCRIPT = r"""
-import json, sys
-import openseespy.opensees as ops
-
-m = json.load(sys.stdin)
-ops.wipe()
-ops.model("basic", "-ndm", 3, "-ndf", 6)
-for i, xyz in enumerate(m["nodes"]):
-    ops.node(i, *xyz)
+OPENSEES_SCRIPT = NODES + r"""
 ops.fix(0, 1, 1, 1, 1, 1, 1)
-for e, el in enumerate(m["elements"]):
-    ops.geomTransf("Linear", e, *el["vecxz"])
-    if "Avy" in el:
-        ops.element("ElasticTimoshenkoBeam", e, el["a"], el["b"], el["E"], el["G"], el["A"],
-                    el["J"], el["Iy"], el["Iz"], el["Avy"], el["Avz"], e)
-    else:
-        ops.element("elasticBeamColumn", e, el["a"], el["b"], el["A"], el["E"], el["G"],
-                    el["J"], el["Iy"], el["Iz"], e)
+""" + ELEMENTS + r"""
 for master, slave in m["rigid"]:
     ops.rigidLink("beam", master, slave)
 for retained, constrained, dofs in m["equal"]:
@@ -143,12 +128,7 @@ for k, sp in enumerate(m["springs"]):
     ops.element("zeroLength", 1000 + k, sp["a"], sp["b"], "-mat", *tags, "-dir", *sp["dirs"],
                 "-orient", *sp["x"], *sp["y"])
 ops.timeSeries("Linear", 1)
-ops.constraints("Transformation")
-ops.numberer("RCM")
-ops.system("UmfPack")
-ops.algorithm("Linear")
-ops.integrator("LoadControl", 1.0)
-ops.analysis("Static")
+""" + STATIC + r"""
 columns = []
 for d in range(6):
     ops.pattern("Plain", 10 + d, 1)
