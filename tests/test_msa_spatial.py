@@ -49,6 +49,16 @@ def test_msa_equals_vjm_at_random_poses(arm, frame, rf):
         _close(b.compliance, a.compliance)
 
 
+def test_meshed_msa_still_equals_vjm(arm):
+    """msa with every beam span cut into 4 elements (stiffkit.msa.subdivide) keeps the shear
+    areas and section axes of its elements: exact Timoshenko elements in series equal the
+    single element, so the compliance still equals vjm's to round-off."""
+    for q in _poses(2, 5):
+        a = stiffkit.cartesian_stiffness(arm, q, method="vjm")
+        b = stiffkit.cartesian_stiffness(arm, q, method="msa", mesh=4)
+        _close(b.compliance, a.compliance)
+
+
 @pytest.mark.parametrize("gravity", [None, "lumped", "distributed"])
 def test_msa_equals_vjm_under_loads(arm, gravity):
     """Deflection under a wrench plus self-weight (lumped URDF masses off the beams, or ρAg
