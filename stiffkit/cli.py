@@ -68,7 +68,10 @@ def _info(args) -> int:
         "locked_joints": list(robot.locked_joints),
         "links": list(robot.link_names),
         "frames": list(robot.frame_names[1:]),
+        "format": robot.source.format,
         "tip_frame": robot.tip_frame,
+        "tip_reason": robot.tip_reason,
+        "end_frames": list(robot.end_frames),
         "missing_meshes": list(robot.missing_meshes),
         "spec": None if spec is None else {
             "source": spec.source,
@@ -81,8 +84,9 @@ def _info(args) -> int:
     if args.json:
         print(json.dumps(info, indent=2))
         return 0
-    print(f"robot {robot.name}  ({info['source']})")
-    print(f"  nq = {robot.nq}, nv = {robot.nv}, tip frame: {robot.tip_frame}")
+    print(f"robot {robot.name}  ({info['source']}, {robot.source.format.upper()})")
+    print(f"  nq = {robot.nq}, nv = {robot.nv}, tip frame: {robot.tip_frame} "
+          f"({robot.tip_reason})")
     print(f"  {'joint':<24}{'type':<12}{'nv':>3}  {'limits':<26}{'stiffness':>14}")
     for j in joints:
         lim = ("unbounded" if j["lower"] is None
@@ -97,8 +101,12 @@ def _info(args) -> int:
     print(f"  frames ({len(info['frames'])}): {', '.join(info['frames'])}")
     if robot.missing_meshes:
         print(f"  meshes not found: {len(robot.missing_meshes)} (drawing uses simple shapes)")
+    ends = robot.end_frames
+    if ends:
+        print(f"  end frames (longest chain first, any can be --frame): "
+              f"{', '.join(ends[:12])}" + (f", ... ({len(ends)} in all)" if len(ends) > 12 else ""))
     if spec is None:
-        print(f"  spec: none — write one with `stiffkit spec {args.robot} -o FILE`")
+        print(f"  spec: none — write one with {robot.spec_hint}")
     else:
         missing = info["spec"]["missing_joints"]
         print(f"  spec: {spec.source or 'in memory'}; {len(spec.joints)} joints, "

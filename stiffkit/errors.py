@@ -17,6 +17,9 @@ __all__ = [
     "FrameNotFound",
     "JointNotFound",
     "LinkNotFound",
+    "FrameNotMoved",
+    "NoMovableJoints",
+    "ModelTooLarge",
     "InputError",
     "SingularStiffness",
     "SingularStructure",
@@ -27,6 +30,7 @@ __all__ = [
     "JointLimitWarning",
     "ClosureIgnoredWarning",
     "StiffnessAccuracyWarning",
+    "ModelWarning",
 ]
 
 
@@ -72,6 +76,22 @@ class LinkNotFound(NameNotFound):
 
 class InputError(StiffkitError, ValueError):
     """A numeric input (configuration, wrench, option) has the wrong shape or value."""
+
+
+class FrameNotMoved(InputError):
+    """The result frame is fixed to the base: no joint moves it, so its compliance would be an
+    all-zero matrix. The message lists the end frames that joints do move."""
+
+
+class NoMovableJoints(StiffkitError):
+    """The model has no movable joint (every joint is fixed, or a floating root that stiffkit
+    locks): nothing can deflect at a joint."""
+
+
+class ModelTooLarge(UrdfError):
+    """The model is beyond what stiffkit (and Pinocchio under it) can load safely: too many
+    links for Pinocchio's recursive builder, or too many movable joints for the memory of
+    Pinocchio's ``Data`` (about 64·nv³ bytes)."""
 
 
 class SingularStiffness(StiffkitError):
@@ -125,6 +145,12 @@ class MissingExtra(StiffkitError, ImportError):
 class ClosureIgnoredWarning(UserWarning):
     """A method that sees only the URDF tree (``joints``, ``vjm``) ignores the spec's loop
     closures; use method ``msa`` for closed loops."""
+
+
+class ModelWarning(UserWarning):
+    """The model loaded, with a caveat worth knowing: a message of the URDF parser, a mimic joint
+    loaded as an independent joint, a joint locked by stiffkit, an inertia that is not
+    physical."""
 
 
 class JointLimitWarning(UserWarning):

@@ -33,8 +33,9 @@ import pinocchio as pin
 
 from .core.beams import beam_frame_rotation, cantilever_compliance, default_y_axis
 from .core.compliance import psd_factor
-from .errors import SpecError
+from .errors import SpecError, UrdfError
 from .link_matrix import matrix_element, matrix_links
+from .model_checks import check_rotational_inertia, urdf_inertial
 from .robot import Robot
 
 __all__ = ["Element", "compliant_elements", "centre_line", "primary_link_frame",
@@ -87,10 +88,17 @@ class Element:
 
 def primary_link_frame(robot: Robot, joint_id: int) -> int:
     """Frame index of the link a joint moves (its first BODY frame); others are welded to it."""
-    for fid, f in enumerate(robot.model.frames):
-        if f.parentJoint == joint_id and f.type == pin.FrameType.BODY:
-            return fid
-    return -1
+    return robot.primary_link_frames[joint_id]
+
+
+@lru_cache(maxsize=64)
+def _links_by_joint(robot: Robot) -> tuple[tuple[str, ...], ...]:
+    """The BODY frames (links) riding on each joint, in frame order."""
+    out: list[list[str]] = [[] for _ in range(robot.model.njoints)]
+    for f in robot.model.frames:
+        if f.type == pin.FrameType.BODY:
+            out[f.parentJoint].append(f.name)
+    return tuple(tuple(names) for names in out)
 
 
 def default_beam_end(robot: Robot, link: str) -> np.ndarray | None:
@@ -107,9 +115,9 @@ def default_beam_end(robot: Robot, link: str) -> np.ndarray | None:
     jid = frame.parentJoint
     if jid == 0 or fid != primary_link_frame(robot, jid):
         return None
-    ends = [model.jointPlacements[c] for c in range(1, model.njoints) if model.parents[c] == jid]
-    if not ends and model.existFrame(robot.tip_frame):
-        tip = model.frames[model.getFrameId(robot.tip_frame)]
+    ends = [model.jointPlacements[c] for c in robot.child_joints[jid]]
+    if not ends and robot.tip_frame in robot.frame_names:
+        tip = model.frames[robot.frame_id(robot.tip_frame)]
         if tip.parentJoint == jid:
             ends = [tip.placement]
     if not ends:
@@ -180,38 +188,49 @@ def path_joints(robot: Robot, joint_id: int) -> list[int]:
 
 @lru_cache(maxsize=64)
 def link_inertias(robot: Robot) -> dict[str, tuple[pin.Inertia, int]]:
-    """Each URDF link's own inertia (mass [kg], centre of mass and rotational inertia
-    [kg·m²]) expressed in the frame of the joint it moves with, and that joint's id.
+    """Each link's own inertia (mass [kg], centre of mass and rotational inertia [kg·m²])
+    expressed in the frame of the joint it moves with, and that joint's id.
 
     Pinocchio merges the links welded to one joint into ``model.inertias[j]``; loads and the
-    loaded-mode model need them apart (a mass at its own point of a beam).
+    loaded-mode model need them apart (a mass at its own point of a beam), so a URDF's
+    ``<inertial>`` elements are read here, each checked (:func:`stiffkit.model_checks.
+    urdf_inertial`: a mass that is not a finite number ≥ 0, a malformed centre of mass, a
+    negative diagonal inertia raise :class:`~stiffkit.errors.UrdfError` naming the link). An MJCF
+    model gives each joint's merged inertia to the body the joint moves. Called wherever inertia
+    is used (gravity, loaded mode, motion), never at load.
     """
-    import xml.etree.ElementTree as ET
-
-    root = ET.fromstring(robot.source.xml)
+    if robot.source.format == "mjcf":
+        return _merged_inertias(robot)
+    where = str(robot.source.path) if robot.source.path else f"robot {robot.name!r}"
     out = {}
-    for link in root.findall("link"):
+    for link in robot.source.root.findall("link"):
         name = link.get("name")
-        inertial = link.find("inertial")
-        if inertial is None or not robot.model.existFrame(name, pin.FrameType.BODY):
+        parsed = urdf_inertial(link, where)
+        if parsed is None or not robot.has_link(name):
             continue
-        mass_el = inertial.find("mass")
-        mass = float(mass_el.get("value", 0.0)) if mass_el is not None else 0.0
-        origin = inertial.find("origin")
-        xyz, rpy = np.zeros(3), np.zeros(3)
-        if origin is not None:
-            xyz = np.array([float(v) for v in (origin.get("xyz") or "0 0 0").split()])
-            rpy = np.array([float(v) for v in (origin.get("rpy") or "0 0 0").split()])
-        el = inertial.find("inertia")
-        v = {k: float(el.get(k, 0.0)) if el is not None else 0.0
-             for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
-        I = np.array([[v["ixx"], v["ixy"], v["ixz"]],
-                      [v["ixy"], v["iyy"], v["iyz"]],
-                      [v["ixz"], v["iyz"], v["izz"]]])
+        mass, xyz, rpy, inertia = parsed
         R = pin.rpy.rpyToMatrix(*rpy)
-        Y = pin.Inertia(mass, xyz, R @ I @ R.T)
-        frame = robot.model.frames[robot.model.getFrameId(name, pin.FrameType.BODY)]
+        I_link = R @ inertia @ R.T
+        check_rotational_inertia(I_link, f"{where}: link {name!r}")
+        Y = pin.Inertia(mass, xyz, I_link)
+        frame = robot.model.frames[robot.link_frame_id(name)]
         out[name] = (frame.placement.act(Y), int(frame.parentJoint))
+    return out
+
+
+def _merged_inertias(robot: Robot) -> dict[str, tuple[pin.Inertia, int]]:
+    out = {}
+    for jid in range(1, robot.model.njoints):
+        fid = robot.primary_link_frames[jid]
+        Y = robot.model.inertias[jid]
+        if fid < 0 or Y.mass == 0.0:
+            continue
+        name = robot.model.frames[fid].name
+        if not (np.isfinite(Y.mass) and Y.mass > 0.0):
+            raise UrdfError(f"body {name!r} of {robot.name!r} has mass {Y.mass:g} kg: a mass "
+                            "must be a finite number ≥ 0")
+        check_rotational_inertia(np.array(Y.inertia), f"body {name!r} of {robot.name!r}")
+        out[name] = (pin.Inertia(Y), jid)
     return out
 
 
@@ -314,9 +333,8 @@ def compliant_elements(robot: Robot, frame: str, split_at_masses: bool = False
         fid = primary_link_frame(robot, jid)
         if fid < 0:
             continue
-        links_here = [fr.name for fr in model.frames
-                      if fr.parentJoint == jid and fr.type == pin.FrameType.BODY
-                      and fr.name in robot.spec.links and robot.spec.links[fr.name].section]
+        links_here = [name for name in _links_by_joint(robot)[jid]
+                      if name in robot.spec.links and robot.spec.links[name].section]
         if k + 1 < len(chain):
             target = np.array(model.jointPlacements[chain[k + 1]].translation)
         else:

@@ -124,18 +124,25 @@ class LoadResponse:
     contributions: dict
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b for 3-vectors (numpy.cross costs ~10x more per call on this size)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
 def _wrench_about(F: np.ndarray, M: np.ndarray, p: np.ndarray, o: np.ndarray) -> np.ndarray:
     """Wrench [F; M + (p − o) × F] about point ``o`` of a force F at p with moment M."""
-    return np.concatenate([F, M + np.cross(p - o, F)])
+    return np.concatenate([F, M + _cross(p - o, F)])
 
 
 def _polyline_arcs(points: np.ndarray) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
 
 
-def _arc(points: np.ndarray, target: np.ndarray) -> float:
-    """Arc length [m] of the point of a polyline nearest ``target``."""
-    arcs = _polyline_arcs(points)
+def _arc(points: np.ndarray, target: np.ndarray, arcs: np.ndarray | None = None) -> float:
+    """Arc length [m] of the point of a polyline nearest ``target`` (``arcs``: the polyline's
+    vertex arcs, when known)."""
+    arcs = _polyline_arcs(points) if arcs is None else arcs
     best, arc_best = np.inf, 0.0
     for k in range(len(points) - 1):
         a, d = points[k], points[k + 1] - points[k]
@@ -146,10 +153,11 @@ def _arc(points: np.ndarray, target: np.ndarray) -> float:
     return arc_best
 
 
-def _point_at(points: np.ndarray, s: float) -> tuple[np.ndarray, int]:
+def _point_at(points: np.ndarray, s: float, arcs: np.ndarray | None = None
+              ) -> tuple[np.ndarray, int]:
     """Point at arc ``s`` and the index of the segment holding it (the earlier one at a
-    vertex)."""
-    arcs = _polyline_arcs(points)
+    vertex); ``arcs``: the polyline's vertex arcs, when known."""
+    arcs = _polyline_arcs(points) if arcs is None else arcs
     k = int(np.clip(np.searchsorted(arcs, s - 1e-15) - 1, 0, len(points) - 2))
     t = (s - arcs[k]) / (arcs[k + 1] - arcs[k])
     return points[k] + min(max(t, 0.0), 1.0) * (points[k + 1] - points[k]), k
@@ -161,10 +169,6 @@ class _World:
     def __init__(self, robot: Robot, state: KinematicState, point_loads, line_loads):
         model = robot.model
         self.oMi = [state.joint_placement(i) for i in range(model.njoints)]
-        self.sub = [set() for _ in range(model.njoints)]  # subtree of each joint
-        for j in range(model.njoints - 1, 0, -1):
-            self.sub[j].add(j)
-            self.sub[model.parents[j]] |= self.sub[j]
         self.points = []  # (joint id, p, F, M)
         for pl in point_loads:
             w = np.asarray(pl.wrench, dtype=float)
@@ -175,6 +179,14 @@ class _World:
             jid = int(model.frames[robot.link_frame_id(ll.link)].parentJoint)
             pts = np.array([self.oMi[jid].act(p) for p in centre_line(robot, ll.link)])
             self.lines[jid] = (pts, np.asarray(ll.force, dtype=float))
+        # each subtree's loads as one wrench [F; M0] about the world origin (M0 = M + p × F),
+        # summed leaves first: wrench_beyond_joint is then O(1), whatever the number of loads
+        self.own = np.zeros((model.njoints, 6))  # the loads on each joint's own body
+        for jid, p, F, M in self.resultants():
+            self.own[jid] += _about_origin(F, M, p)
+        self._subtree = self.own.copy()
+        for j in range(model.njoints - 1, 0, -1):
+            self._subtree[model.parents[j]] += self._subtree[j]
 
     def resultants(self):
         """Every load as (joint id, point, F, M); a line load as one force per segment at its
@@ -187,11 +199,31 @@ class _World:
 
     def wrench_beyond_joint(self, joint_id: int, o: np.ndarray) -> np.ndarray:
         """Wrench about ``o`` of all loads on the subtree of ``joint_id``."""
-        w = np.zeros(6)
-        for jid, p, F, M in self.resultants():
-            if jid in self.sub[joint_id]:
-                w += _wrench_about(F, M, p, o)
-        return w
+        return _shift(self._subtree[joint_id], o)
+
+
+def _about_origin(F: np.ndarray, M: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """[F; M + p × F]: a force F at p with moment M, about the world origin."""
+    return np.concatenate([F, M + _cross(p, F)])
+
+
+def _shift(w0: np.ndarray, o: np.ndarray) -> np.ndarray:
+    """A wrench about the world origin, taken about point ``o``: [F; M0 − o × F]."""
+    return np.concatenate([w0[:3], w0[3:] - _cross(o, w0[:3])])
+
+
+class _Beyond:
+    """Loads at arc positions along a centre line; the sum of those at or beyond an arc, about
+    the world origin, in O(log n) (suffix sums)."""
+
+    def __init__(self, arcs, wrenches):
+        order = np.argsort(np.asarray(arcs, dtype=float), kind="stable")
+        self.arcs = np.asarray(arcs, dtype=float)[order]
+        w = np.asarray(wrenches, dtype=float).reshape(-1, 6)[order]
+        self.suffix = np.vstack([np.cumsum(w[::-1], axis=0)[::-1], np.zeros((1, 6))])
+
+    def at_or_beyond(self, s: float) -> np.ndarray:
+        return self.suffix[int(np.searchsorted(self.arcs, s - 1e-12, side="left"))]
 
 
 def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, line_loads,
@@ -208,10 +240,10 @@ def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, 
     contributions: dict[str, np.ndarray] = {}
     # joint springs: τ = Σ J_pᵀ [F; M], J_p the world-aligned Jacobian of the load point
     tau = np.zeros(robot.nv)
-    for jid, p, F, M in world.resultants():
-        Jo = state.joint_jacobian(jid)
-        r = p - world.oMi[jid].translation
-        tau += Jo[:3].T @ F + Jo[3:].T @ (M + np.cross(r, F))
+    for jid in np.flatnonzero(np.any(world.own != 0.0, axis=1)):
+        Jo = state.joint_jacobian(int(jid))
+        w = _shift(world.own[jid], world.oMi[jid].translation)  # about the joint origin
+        tau += Jo[:3].T @ w[:3] + Jo[3:].T @ w[3:]
     dq = joint_compliance * tau
     J = state.frame_jacobian(frame, "LOCAL_WORLD_ALIGNED")
     dx = J @ dq
@@ -269,7 +301,7 @@ def _joint_anchor(model, world, c: int) -> np.ndarray:
 def _carry(R: np.ndarray, origin: np.ndarray, p_tip: np.ndarray, u: np.ndarray) -> np.ndarray:
     """World-aligned tip displacement from a small displacement ``u`` (E axes) of frame E."""
     du, dphi = R @ u[:3], R @ u[3:]
-    return np.concatenate([du + np.cross(dphi, p_tip - origin), dphi])
+    return np.concatenate([du + _cross(dphi, p_tip - origin), dphi])
 
 
 def _link_pieces(robot, link, jid, world, target, p_tip, contributions) -> np.ndarray:
@@ -284,28 +316,25 @@ def _link_pieces(robot, link, jid, world, target, p_tip, contributions) -> np.nd
     y_axes = [Ri @ section_y_axis(robot, link, b - a)
               for a, b in zip(local[:-1], local[1:], strict=True)]
     arcs = _polyline_arcs(pts)
-    s_tip = _arc(pts, target)
-    own = [(_arc(pts, p), p, F, M) for j, p, F, M in world.points if j == jid]
-    children = [c for c in range(1, model.njoints) if model.parents[c] == jid]
-    child_arc = {c: _arc(pts, _joint_anchor(model, world, c)) for c in children}
+    s_tip = _arc(pts, target, arcs)
+    own = [(_arc(pts, p, arcs), _about_origin(F, M, p)) for j, p, F, M in world.points
+           if j == jid]
+    children = robot.child_joints[jid]
+    child_arc = {c: _arc(pts, _joint_anchor(model, world, c), arcs) for c in children}
+    beyond = _Beyond([a for a, _ in own] + list(child_arc.values()),
+                     [w for _, w in own] + [world._subtree[c] for c in children])
     line = world.lines.get(jid)
-    breaks = {0.0, s_tip} | {s for s, *_ in own} | set(child_arc.values()) | set(arcs.tolist())
+    breaks = {0.0, s_tip} | {a for a, _ in own} | set(child_arc.values()) | set(arcs.tolist())
     cuts = sorted(b for b in breaks if b <= s_tip + 1e-12)
     dx = np.zeros(6)
     for s0, s1 in zip(cuts[:-1], cuts[1:], strict=True):
         L = s1 - s0
         if L < 1e-12:
             continue
-        _, k = _point_at(pts, s0 + 0.5 * L)
-        b, _ = _point_at(pts, s1)
+        _, k = _point_at(pts, s0 + 0.5 * L, arcs)
+        b, _ = _point_at(pts, s1, arcs)
         R = beam_frame_rotation(pts[k + 1] - pts[k], y_axes[k])
-        w = np.zeros(6)
-        for s, p, F, M in own:
-            if s >= s1 - 1e-12:
-                w += _wrench_about(F, M, p, b)
-        for c in children:
-            if child_arc[c] >= s1 - 1e-12:
-                w += world.wrench_beyond_joint(c, b)
+        w = _shift(beyond.at_or_beyond(s1), b)
         u = np.zeros(6)
         if line is not None:
             q = line[1]

@@ -19,6 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import InputError, MissingExtra
+from .links import link_inertias
 from .loads import PointLoad, load_response
 from .methods.joints import joint_compliances
 from .robot import Robot
@@ -110,8 +111,8 @@ def trajectory_deflection(robot: Robot, q, v=None, a=None, *, time=None, frame=N
     if method not in ("joints", "vjm"):
         raise InputError(f"method must be 'joints' or 'vjm' for trajectories, got {method!r}")
     qs, vs, As = _samples(robot, q, v, a)
-    frame = robot.tip_frame if frame is None else frame
-    robot.frame_id(frame)
+    frame = robot.result_frame(frame, method=method)
+    link_inertias(robot)  # refuses invalid <inertial> entries (RNEA uses the same masses)
     model = robot.model
     data = model.createData()
     if not gravity:

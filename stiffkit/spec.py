@@ -45,6 +45,7 @@ Names are checked against a robot when it is loaded (:func:`stiffkit.load_robot`
 from __future__ import annotations
 
 import math
+import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -66,9 +67,13 @@ __all__ = [
     "load_spec",
     "parse_stiffness",
     "CLOSURE_TYPES",
+    "STIFFNESS_RANGE",
 ]
 
 CLOSURE_TYPES = ("weld", "revolute", "spherical")
+#: Finite stiffness values accepted [N·m/rad, N/m]: far beyond any physical spring, and narrow
+#: enough that compliances 1/k, their sums and products with lever arms stay finite.
+STIFFNESS_RANGE = (1.0e-30, 1.0e30)
 _JOINT_KEYS = ("stiffness", "tilt", "radial", "axial")
 _LINK_KEYS = ("material", "section", "points", "y_axis", "shear", "matrix", "mesh")
 _TOP_KEYS = ("materials", "joints", "links", "tip", "closures")
@@ -89,10 +94,21 @@ def parse_stiffness(value: Any, where: str, *, allow_free: bool = False) -> floa
     valid = "a positive number, inf" + (" or \"free\"" if allow_free else "")
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SpecError(f"{where}: {value!r} is not {valid}")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:  # an integer beyond the float range
+        raise SpecError(f"{where}: {value!r} is beyond the float range; use inf for "
+                        "rigid") from None
     if math.isnan(value) or value <= 0:
         raise SpecError(f"{where}: {value!r} is not a positive number or inf"
                         + (" (a passive joint is \"free\")" if allow_free else ""))
+    if math.isfinite(value) and not (STIFFNESS_RANGE[0] <= value <= STIFFNESS_RANGE[1]):
+        raise SpecError(
+            f"{where}: {value:g} is outside the range stiffkit computes with "
+            f"[{STIFFNESS_RANGE[0]:g}, {STIFFNESS_RANGE[1]:g}] (compliances 1/k and their products "
+            "must stay finite): use inf for a rigid joint"
+            + (" and \"free\" for a passive one" if allow_free else "")
+        )
     return value
 
 
@@ -260,6 +276,11 @@ class LinkSpec:
         where = f"links.{name}"
         table = dict(_check_keys(table, _LINK_KEYS, where))
         mat_name = table.pop("material", "steel")
+        if not isinstance(mat_name, str):
+            raise SpecError(
+                f"{where}.material: expected a material name (a string), got {mat_name!r}; "
+                "defined materials are " + ", ".join(sorted(materials))
+            )
         if mat_name not in materials:
             raise SpecError(
                 f"{where}.material: unknown material {mat_name!r}; defined materials are "
@@ -316,6 +337,9 @@ class Closure:
         for key in ("frame_a", "frame_b"):
             if not isinstance(getattr(self, key), str) or not getattr(self, key):
                 raise SpecError(f"{where}.{key}: expected a frame name")
+        if self.frame_a == self.frame_b:
+            raise SpecError(f"{where}: frame_a and frame_b are the same frame; a closure joins "
+                            "two different frames")
         if self.type not in CLOSURE_TYPES:
             raise SpecError(
                 f"{where}.type: unknown closure type {self.type!r}; valid types are "
@@ -434,9 +458,17 @@ def load_spec(path: str | Path) -> StiffnessSpec:
 
     Raises :class:`SpecError` when the file does not exist, is not TOML or holds an invalid value.
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise SpecError(f"a stiffness spec path must be a str or path-like, got "
+                        f"{type(path).__name__}")
     p = Path(path)
-    if not p.is_file():
-        raise SpecError(f"stiffness spec not found: {str(p)!r}")
+    try:
+        found = p.is_file()
+    except (OSError, ValueError):  # a name the OS cannot take (too long, NUL byte)
+        found = False
+    if not found:
+        shown = str(p) if len(str(p)) < 200 else str(p)[:200] + "…"
+        raise SpecError(f"stiffness spec not found: {shown!r}")
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

@@ -29,14 +29,21 @@ def as_configuration(robot: Robot, q, *, warn_limits: bool = True) -> np.ndarray
         ``(cos θ, sin θ)``), or, when the robot has continuous joints (``nq != nv``), ``nv`` joint
         coordinates [rad or m] that are mapped to a configuration.
 
-    Raises :class:`InputError` for a wrong length or non-finite values; warns
-    (:class:`JointLimitWarning`) when a joint is outside its URDF limits.
+    Raises :class:`InputError` for a wrong length or values that are not finite numbers
+    (NaN, inf, or beyond the float range such as ``10**400``), :class:`NoMovableJoints` for a
+    robot without movable joints; warns (:class:`JointLimitWarning`) when a joint is outside
+    its URDF limits.
     """
     try:
         arr = np.array(q, dtype=float).reshape(-1)
     except (TypeError, ValueError):
-        raise InputError(f"q must be a list of numbers, got {q!r}") from None
+        raise InputError(f"q must be a list of numbers, got {_short(q)}") from None
+    except OverflowError:
+        raise InputError(f"q holds a number beyond the float range (about 1.8e308): "
+                         f"{_short(q)}") from None
     model = robot.model
+    if model.nv == 0:
+        robot.result_frame()  # raises NoMovableJoints: Pinocchio has nothing to compute
     if arr.size == model.nq:
         cfg = arr.copy()
     elif arr.size == model.nv and model.nq != model.nv:
@@ -71,13 +78,19 @@ def as_configuration(robot: Robot, q, *, warn_limits: bool = True) -> np.ndarray
     return cfg
 
 
+def _short(value, n: int = 120) -> str:
+    text = repr(value)
+    return text if len(text) <= n else text[:n] + "…"
+
+
 def as_wrench(wrench) -> np.ndarray:
     """Check a wrench ``[fx, fy, fz, mx, my, mz]`` [N, N·m]; read-only ``(6,)`` array."""
     try:
         arr = np.array(wrench, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(
-            f"wrench must be 6 numbers [fx, fy, fz, mx, my, mz] in N and N·m, got {wrench!r}"
+            "wrench must be 6 finite numbers [fx, fy, fz, mx, my, mz] in N and N·m, got "
+            f"{_short(wrench)}"
         ) from None
     if arr.size != 6:
         raise InputError(

@@ -62,10 +62,14 @@ def _compute(robot: Robot, q, frame, method, reference_frame, mesh=None):
             f"method {method!r} sees only the URDF tree and ignores them. Use method='msa'",
             ClosureIgnoredWarning, stacklevel=3)
     rf = as_reference_frame(reference_frame)
-    frame = robot.tip_frame if frame is None else frame
-    robot.frame_id(frame)
+    frame = robot.result_frame(frame, method=method)
     state = KinematicState(robot, q)
     C, c, J, details = fn(robot, state, frame, rf, **options)
+    if not np.all(np.isfinite(C)):
+        raise InputError(
+            f"the compliance of {robot.name!r} at {frame!r} is not finite (overflow): check "
+            "extreme values in the spec (joint stiffness, bearings, sections) and the URDF"
+        )
     details["_state"] = state
     factor = details.pop("factor", None)
     rank, error, from_factor = rank_and_error(C, robot.length_scale, factor)

@@ -48,6 +48,7 @@ from .frames import as_reference_frame, to_pinocchio
 from .link_matrix import rides_on_loaded_end
 from .links import Element, compliant_elements, link_inertias
 from .methods.joints import joint_compliances
+from .model_builder import add_joint_like
 from .robot import Robot
 
 __all__ = ["VirtualModel", "VirtualElement", "build_virtual_model", "VIRTUAL_DOFS"]
@@ -235,16 +236,13 @@ def _segments_before(segments: list[Element], point: np.ndarray) -> int:
 
 
 def _joint_models(robot: Robot) -> list:
-    """Joint models to copy; a mimic joint's underlying joint is rebuilt from the URDF."""
+    """Joint models to copy; a mimic joint's underlying joint comes from ``robot.plain_model``."""
     model = robot.model
     shorts = [model.joints[i].shortname() for i in range(model.njoints)]
     if not any(s == "JointModelMimic" for s in shorts):
         return [model.joints[i] for i in range(model.njoints)]
-    plain = pin.buildModelFromXML(robot.source.xml, mimic=False)
-    if robot.locked_joints:
-        ids = [plain.getJointId(n) for n in robot.locked_joints]
-        plain = pin.buildReducedModel(plain, ids, pin.neutral(plain))
-    if list(plain.names) != list(model.names):
+    plain = robot.plain_model  # the same tree, mimic joints independent
+    if list(plain.names) != list(model.names):  # pragma: no cover - built so by load_robot
         raise NotImplementedMethod(
             f"robot {robot.name!r}: cannot rebuild its mimic joints for loaded mode (the model "
             "without mimic joints has other joints)"
@@ -255,22 +253,9 @@ def _joint_models(robot: Robot) -> list:
 
 def _add_robot_joint(new, parent: int, jm, placement, name: str, src, i: int) -> int:
     """Add joint ``i`` of ``src`` (limits, friction, damping carried over)."""
-    q, nq, v, nv = jm.idx_q, jm.nq, jm.idx_v, jm.nv
-
-    def cut(vec, start, size):
-        return np.array(vec, dtype=float)[start:start + size].copy()
-
     if src.joints[i].nv == 0:  # a mimic joint: no limits of its own in the source model
         return new.addJoint(parent, jm, placement, name)
-    return new.addJoint(
-        parent, jm, placement, name,
-        cut(src.lowerEffortLimit, v, nv), cut(src.upperEffortLimit, v, nv),
-        cut(src.lowerVelocityLimit, v, nv), cut(src.upperVelocityLimit, v, nv),
-        cut(src.lowerPositionLimit, q, nq), cut(src.upperPositionLimit, q, nq),
-        cut(src.positionLimitMargin, q, nq),
-        cut(src.lowerDryFrictionLimit, v, nv), cut(src.upperDryFrictionLimit, v, nv),
-        cut(src.damping, v, nv),
-    )
+    return add_joint_like(new, parent, jm, placement, name, src, jm.idx_q, jm.idx_v)
 
 
 @lru_cache(maxsize=64)

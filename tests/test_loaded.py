@@ -118,9 +118,14 @@ def test_extended_model_reproduces_linear_vjm(case, rf, planar, ur5, panda_bent)
 
 def test_extended_model_reproduces_vjm_at_every_frame(ur5, panda_bent):
     """Every frame of the UR5 and of the panda as the result frame (frames at joint origins,
-    on beam polylines, past the tip): ``J_z K_z⁻¹ J_zᵀ`` equals linear ``vjm`` (reference)."""
+    on beam polylines, past the tip): ``J_z K_z⁻¹ J_zᵀ`` equals linear ``vjm`` (reference).
+    Frames fixed to the base are refused (issue 14 item 4: never a silent zero)."""
     for robot, q in ((ur5, Q_UR5), (panda_bent, Q_PANDA)):
         for f in robot.model.frames[1:]:
+            if f.parentJoint == 0:
+                with pytest.raises(stiffkit.FrameNotMoved, match=f.name):
+                    stiffkit.cartesian_stiffness(robot, q, frame=f.name, method="vjm")
+                continue
             vm = build_virtual_model(robot, f.name)
             J = vm.frame_jacobian(vm.configuration(q))
             C_vjm = stiffkit.cartesian_stiffness(robot, q, frame=f.name, method="vjm").compliance

@@ -180,9 +180,14 @@ def test_path_does_not_exist():
         stiffkit.load_robot("no/such/arm.urdf")
 
 
-def test_unknown_name_lists_choices():
-    with pytest.raises(stiffkit.RobotSourceError, match="planar_2r.*ur5"):
+def test_unknown_name_gives_closest_matches():
+    """Issue 15 item 11: an unknown name gives the closest names, not all ~75 of them."""
+    with pytest.raises(stiffkit.RobotSourceError, match="closest names: ur5") as err:
+        stiffkit.load_robot("ur_5")
+    assert "panda" not in str(err.value) and "talos" not in str(err.value)
+    with pytest.raises(stiffkit.RobotSourceError, match="bundled models: .*planar_2r") as err:
         stiffkit.load_robot("not_a_robot")
+    assert "talos" not in str(err.value)
 
 
 def test_not_xml(tmp_path):

@@ -129,7 +129,8 @@ def beam_frame_rotation(direction: np.ndarray, y_hint: np.ndarray | None = None)
     y = np.asarray(y_hint, dtype=float) - np.dot(y_hint, x) * x
     ny = np.linalg.norm(y)
     if ny < 1e-9 * np.linalg.norm(y_hint):
-        raise InputError(f"y_axis {list(y_hint)} is parallel to the beam axis {list(x)}")
+        raise InputError(f"y_axis {np.round(np.asarray(y_hint, dtype=float), 6).tolist()} is "
+                         f"parallel to the beam axis {np.round(x, 6).tolist()}")
     y /= ny
     z = np.cross(x, y)
     return np.column_stack([x, y, z])

@@ -284,8 +284,7 @@ def plan_experiment(
         raise InputError(f"criterion must be one of {', '.join(map(repr, CRITERIA))}, got "
                          f"{criterion!r}")
     rows = _check_components(components)
-    frame = robot.tip_frame if frame is None else frame
-    robot.frame_id(frame)
+    frame = robot.result_frame(frame)
     rng = np.random.default_rng(seed)
     q = _candidates(robot, candidates, rng)
     w = _loads(loads)

@@ -130,8 +130,7 @@ def observation_matrix(robot: Robot, measurements: Measurements, *, frame: str |
             f"the measurements are for joints {', '.join(measurements.joint_names)} but robot "
             f"{robot.name!r} has {', '.join(robot.joint_names)}"
         )
-    frame = robot.tip_frame if frame is None else frame
-    robot.frame_id(frame)
+    frame = robot.result_frame(frame, method="vjm" if links else "joints")
     groups: dict[str, list] = {}
     if links:
         groups = _element_groups(robot, frame)

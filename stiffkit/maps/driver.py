@@ -250,8 +250,7 @@ def stiffness_map(
     if not isinstance(robot, Robot):
         raise InputError(f"expected a Robot from stiffkit.load_robot, got {type(robot).__name__}")
     method = _check_method(method)
-    frame = robot.tip_frame if frame is None else frame
-    robot.frame_id(frame)
+    frame = robot.result_frame(frame, method=method)
     joint_compliances(robot)  # SpecMissing before any work
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
         raise InputError(f"workers must be a positive integer, got {workers!r}")

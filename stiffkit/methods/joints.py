@@ -26,9 +26,7 @@ def joint_compliances(robot: Robot, *, allow_free: bool = False) -> np.ndarray:
     """
     if robot.spec is None:
         raise SpecMissing(
-            f"robot {robot.name!r} has no stiffness spec; write one with "
-            f"`stiffkit spec {robot.source.lookup_name or robot.source.path or robot.name} -o "
-            f"{robot.name}.stiffness.toml`, fill in the values and pass it with --spec / spec="
+            f"robot {robot.name!r} has no stiffness spec; write one with {robot.spec_hint}"
         )
     k = robot.joint_stiffness
     missing = [j.name for j in robot.joints if np.isnan(k[j.idx_v])]

@@ -454,8 +454,7 @@ def loaded_equilibrium(
     if not (isinstance(max_iter, int) and max_iter >= 1):
         raise InputError(f"max_iter must be a positive integer, got {max_iter!r}")
     rf = as_reference_frame(reference_frame)
-    frame = robot.tip_frame if frame is None else frame
-    robot.frame_id(frame)
+    frame = robot.result_frame(frame, method="vjm")
     q = as_configuration(robot, q)
     w = as_wrench(wrench)
     vm = build_virtual_model(robot, frame, gravity == "lumped")

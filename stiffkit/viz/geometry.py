@@ -6,7 +6,8 @@ paths relative to the URDF); visuals whose mesh cannot be found are dropped (wit
 :func:`stiffkit.robot.warn_missing_meshes`) and replaced by **beam shapes**: for every link with
 a section in the stiffness spec, one cylinder (circle, tube) or box (rectangle, box) per
 centre-line segment, of the section's outer size. Links that are left without any shape get a
-thin cylinder along their default beam axis so the arm stays visible.
+thin cylinder along their default beam axis so the arm stays visible. MJCF models are drawn with
+these simple shapes only (their geoms and meshes are not read).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from ..core.beams import beam_frame_rotation
 from ..errors import SpecError, UrdfError
 from ..links import centre_line, default_beam_end, section_y_axis
 from ..robot import resolve_mesh, warn_missing_meshes
+from ..sources import parse_xml
 
 __all__ = ["visual_model", "beam_geometry", "BEAM_PREFIX"]
 
@@ -29,7 +31,7 @@ BEAM_PREFIX = "beam:"
 
 def _resolved_xml(robot) -> tuple[str, set[str]]:
     """URDF text with absolute mesh paths and without visuals whose mesh is missing."""
-    root = ET.fromstring(robot.source.xml)
+    root = parse_xml(robot.source.xml)  # a fresh tree (edited below); namespaced names allowed
     dropped: set[str] = set()
     for link in root.findall("link"):
         for tag in ("visual", "collision"):
@@ -105,14 +107,18 @@ def visual_model(robot, *, beams: str | bool = "auto") -> pin.GeometryModel:
         ``"auto"``: beam shapes for links left without any visual (missing meshes, or none in
         the URDF); ``True``: beam shapes for every link with a section too; ``False``: never.
     """
-    xml, dropped = _resolved_xml(robot)
-    if dropped:
-        warn_missing_meshes(robot)
-    try:
-        geom = pin.buildGeomFromUrdfString(robot.model, xml, pin.GeometryType.VISUAL)
-    except (RuntimeError, ValueError) as exc:
-        raise UrdfError(f"Pinocchio could not build the visual geometry of {robot.name!r}: "
-                        f"{exc}. Pass package_dirs= to load_robot for package:// meshes") from None
+    if robot.source.format == "mjcf":  # MJCF models are drawn with simple shapes only
+        geom = pin.GeometryModel()
+    else:
+        xml, dropped = _resolved_xml(robot)
+        if dropped:
+            warn_missing_meshes(robot)
+        try:
+            geom = pin.buildGeomFromUrdfString(robot.model, xml, pin.GeometryType.VISUAL)
+        except (RuntimeError, ValueError) as exc:
+            raise UrdfError(f"Pinocchio could not build the visual geometry of {robot.name!r}: "
+                            f"{exc}. Pass package_dirs= to load_robot for package:// meshes"
+                            ) from None
     if beams is False:
         return geom
     model = robot.model
