@@ -540,8 +540,8 @@ def _assemble(src, model, spec, locked, mimic, missing, plain=None, unlimited=()
 def _attach_spec(robot: Robot, spec: StiffnessSpec | None) -> Robot:
     if spec is None:
         return robot
+    object.__setattr__(robot, "spec", spec)  # the checks below read robot.spec
     _check_spec_names(robot, spec)
-    object.__setattr__(robot, "spec", spec)
     if spec.tip is not None:
         robot.frame_id(spec.tip)
         object.__setattr__(robot, "tip_frame", spec.tip)
