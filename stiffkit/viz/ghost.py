@@ -37,7 +37,7 @@ from .._arrays import readonly as _readonly
 from .._checks import positive_number
 from ..frames import LOCAL
 from ..links import compliant_elements, element_transform
-from .overlays import COLORS, RGBA, format_number, nice_scale
+from .overlays import COLORS, RGBA, Primitive, format_number, nice_scale
 
 __all__ = ["CentreLine", "GhostOverlay", "hermite_centre_line", "element_deformations",
            "deflected_kinematics", "ghost_overlay", "auto_exaggeration"]
@@ -56,6 +56,13 @@ class CentreLine:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "points", _readonly(self.points))
+
+    def pieces(self) -> tuple:
+        """The line as cylinders (:class:`~stiffkit.viz.overlays.Primitive`) between
+        consecutive points, ``radius`` [m]: what every backend draws."""
+        pts = self.points
+        return tuple(Primitive("piece", "cylinder", pts[k], pts[k + 1], self.radius)
+                     for k in range(len(pts) - 1))
 
 
 @dataclass(frozen=True)
@@ -127,9 +134,10 @@ def hermite_centre_line(start, end_rotation, end, u, xi) -> np.ndarray:
 def element_deformations(robot, deflection) -> list:
     """``[(element, u_e)]`` with ``u_e = C_e X_eᵀ w`` [m, rad] in each element frame E.
 
-    Only method ``vjm`` has elements; other methods give an empty list.
+    Methods ``vjm`` and ``components`` (the same elements, ``C = D B A`` equals vjm) have
+    elements; other methods give an empty list.
     """
-    if deflection.method != "vjm":
+    if deflection.method not in ("vjm", "components"):
         return []
     from ..state import KinematicState
 

@@ -27,9 +27,17 @@ import numpy as np
 import pinocchio as pin
 
 from .colors import to_hex
-from .geometry import BEAM_PREFIX, visual_model
+from .geometry import visual_model
 from .legend import legend_png, text_png
 from .overlays import Primitive, build_overlays, nice_scale, point_cloud_overlay
+from .placements import (
+    fit_camera,
+    geometry_transforms,
+    ghost_objects,
+    is_shape,
+    joint_placements,
+    scene_points,
+)
 
 __all__ = ["Viewer", "view", "ROOT"]
 
@@ -73,12 +81,6 @@ def _sprite(png: bytes):
 
     texture = mg.ImageTexture(mg.PngImage(png))
     return Sprite(mg.Sphere(1.0), SpriteMaterial(texture))
-
-
-def _is_shape(obj) -> bool:
-    import coal
-
-    return isinstance(obj.geometry, coal.ShapeBase)
 
 
 def _decompose(T: np.ndarray):
@@ -172,20 +174,11 @@ class Viewer:
         return self.vis[f"{ROOT}/{path}"]
 
     def _robot_transforms(self, root: str, gmodel, placements) -> dict[str, np.ndarray]:
-        out = {}
-        for obj in gmodel.geometryObjects:
-            M = placements[obj.parentJoint] * obj.placement
-            S = np.diag(np.concatenate([np.asarray(obj.meshScale).reshape(3), [1.0]]))
-            out[f"{ROOT}/{root}/visuals/{obj.name}"] = np.array(M.homogeneous) @ S
-        return out
+        return {f"{ROOT}/{root}/visuals/{name}": T
+                for name, T in geometry_transforms(gmodel.geometryObjects, placements).items()}
 
     def _joint_placements(self, q) -> list:
-        from ..state import as_configuration
-
-        data = self.robot.model.createData()
-        pin.forwardKinematics(self.robot.model, data, as_configuration(self.robot, q,
-                                                                        warn_limits=False))
-        return [pin.SE3(m) for m in data.oMi]
+        return joint_placements(self.robot, q)
 
     def display(self, q) -> None:
         """Place the robot at configuration ``q`` [rad or m]."""
@@ -203,19 +196,9 @@ class Viewer:
         placements are unchanged.
         """
         if target is None or position is None:
-            pts = self._scene_points()
-            centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
-            target = centre if target is None else np.asarray(target, dtype=float)
-            arm = self._scene_points(robot_only=True)
-            flat = np.ptp(arm[:, 2]) < 0.05 * max(np.ptp(arm[:, 0]), np.ptp(arm[:, 1]))
-            direction = np.array([0.3, -0.6, 1.0]) if flat else np.array([1.0, -1.25, 0.65])
-            direction /= np.linalg.norm(direction)
-            if position is None:  # the nearest distance that keeps every point in view
-                rel = pts - target
-                along = rel @ direction
-                across = np.linalg.norm(rel - np.outer(along, direction), axis=1)
-                fit = along + across / (0.85 * np.tan(np.radians(37.5)))  # vertical fov 75°
-                position = target + max(float(np.max(fit)), 0.2) * direction
+            fit_position, target = fit_camera(self._scene_points(),
+                                              self._scene_points(robot_only=True), target=target)
+            position = fit_position if position is None else position
         target = np.asarray(target, dtype=float)
         d = np.asarray(position, dtype=float) - target
         T = np.eye(4)
@@ -229,24 +212,7 @@ class Viewer:
         self._camera_set = True
 
     def _scene_points(self, *, robot_only: bool = False) -> np.ndarray:
-        pts = [np.array(m.translation) for m in self._joint_placements(
-            self._overlays.q if self._overlays is not None else pin.neutral(self.robot.model))]
-        ov = self._overlays
-        if ov is not None:
-            pts.append(ov.frame_placement[:3, 3])
-        if robot_only:
-            return np.array(pts)
-        if ov is not None:
-            for e in ov.ellipsoids:
-                tips = (e.axes * e.drawn_semi_axes).T  # rows: the scaled principal axes
-                pts.extend(e.center + tips)
-                pts.extend(e.center - tips)
-            pts.extend(a.end for a in ov.arrows)
-            if ov.ghost is not None:
-                pts.extend(ov.ghost.joint_placements[:, :3, 3])
-        if self._cloud is not None:
-            pts.extend(self._cloud.positions[np.all(np.isfinite(self._cloud.positions), axis=1)])
-        return np.array(pts)
+        return scene_points(self.robot, self._overlays, self._cloud, robot_only=robot_only)
 
     # ----------------------------------------------------------------- overlays
     def show(self, q, *, wrench=None, method: str = "joints", frame: str | None = None,
@@ -329,16 +295,7 @@ class Viewer:
         node.set_transform(T)
 
     def _ghost_objects(self, bent_links) -> list:
-        model = self.robot.model
-        bent = set(bent_links)
-        out = []
-        for obj in self.visual_model.geometryObjects:
-            link = (model.frames[obj.parentFrame].name if obj.parentFrame < len(model.frames)
-                    else "")
-            if link in bent and (obj.name.startswith(BEAM_PREFIX) or _is_shape(obj)):
-                continue  # drawn as its bent centre line instead
-            out.append(obj)
-        return out
+        return ghost_objects(self.robot, self.visual_model, bent_links)
 
     def _load_ghost(self, g) -> None:
         """Load the ghost's geometry once: meshes as triangle meshes (so one translucent
@@ -349,7 +306,7 @@ class Viewer:
         self._ghost = []
         for obj in self._ghost_objects(g.bent_links):
             path = f"{ROOT}/ghost/visuals/{obj.name}"
-            if _is_shape(obj):
+            if is_shape(obj):
                 geom, scaled = self._pviz.loadPrimitive(obj), True
             else:
                 geom, scaled = loadMesh(obj.geometry), False  # vertices carry meshScale
@@ -383,9 +340,7 @@ class Viewer:
 
     @staticmethod
     def _line_pieces(line) -> list[Primitive]:
-        pts = line.points
-        return [Primitive("piece", "cylinder", pts[k], pts[k + 1], line.radius)
-                for k in range(len(pts) - 1)]
+        return list(line.pieces())
 
     # ----------------------------------------------------------------- maps
     def show_map(self, source=None, index: str | None = None, **kwargs):

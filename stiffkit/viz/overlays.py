@@ -519,7 +519,7 @@ def build_overlays(
     reference_frame="LOCAL_WORLD_ALIGNED", ellipsoid: str | None = "compliance",
     rotational: bool = False, scale: float | None = None, rotational_scale: float | None = None,
     exaggerate: float | None = None, force_scale: float | None = None,
-    moment_scale: float | None = None,
+    moment_scale: float | None = None, gravity: str | None = None,
 ) -> SceneOverlays:
     """Ellipsoid(s), deflected ghost and wrench arrows of ``robot`` at ``q``.
 
@@ -544,6 +544,9 @@ def build_overlays(
         robot's reach).
     force_scale, moment_scale : float, optional
         Metres drawn per N and per N·m.
+    gravity : {None, "lumped", "distributed"}
+        Add self-weight to the deflection (:func:`stiffkit.deflection`); the ghost's joints
+        then include it, its bent beams show the wrench's bending only.
     """
     from ..frames import LOCAL, as_reference_frame
     from ..state import KinematicState
@@ -553,7 +556,8 @@ def build_overlays(
     rf = as_reference_frame(reference_frame)
     frame = robot.tip_frame if frame is None else frame
     kw = dict(frame=frame, method=method, reference_frame=rf)
-    d = deflection(robot, q, wrench, **kw) if wrench is not None else None
+    d = (deflection(robot, q, wrench, gravity=gravity, **kw)
+         if wrench is not None or gravity is not None else None)
     result = d.result if d is not None else cartesian_stiffness(robot, q, **kw)
     state = KinematicState(robot, result.q, warn_limits=False)
     oMf = state.frame_placement(frame)
