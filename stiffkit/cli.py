@@ -318,9 +318,11 @@ def _parser() -> argparse.ArgumentParser:
     from .identification.cli import add_identify_parsers
     from .maps.cli import add_map_parsers  # light: imports no xarray/dask/matplotlib
     from .viz.cli import add_view_parser
+    from .viz.explore_cli import add_explore_parser
 
     add_identify_parsers(sub)
     add_view_parser(sub)
+    add_explore_parser(sub)
     add_optimize_parser(sub)
     add_map_parsers(sub)
     return p

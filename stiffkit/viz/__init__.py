@@ -15,8 +15,13 @@ What is drawn, where and in which colour is computed without any viewer in
 units, stated scales); :mod:`stiffkit.viz.meshcat_backend` turns them into a meshcat scene and
 :mod:`stiffkit.viz.server` makes sure no server process outlives its owner.
 
-Imports are lazy: ``import stiffkit.viz`` works without meshcat; using the viewer without it
-raises :class:`stiffkit.errors.MissingExtra` naming the extra to install.
+The live explorer (``pip install stiffkit[explore]``, viser): ``stiffkit.viz.explore(robot)``
+(:mod:`stiffkit.viz.explorer`) shows joint sliders and the same overlays, updated live, in a
+browser page or a notebook cell; :class:`ViserViewer` is viser as a full alternative backend
+(``stiffkit view --backend viser``).
+
+Imports are lazy: ``import stiffkit.viz`` works without meshcat or viser; using either without
+it raises :class:`stiffkit.errors.MissingExtra` naming the extra to install.
 """
 
 from __future__ import annotations
@@ -37,6 +42,9 @@ __all__ = [
     "ViewerUnavailable",
     "close_all",
     "screenshot",
+    "explore",
+    "Explorer",
+    "ViserViewer",
 ]
 
 # name -> (module, needs meshcat)
@@ -51,6 +59,9 @@ _LAZY = {
     "ViewerUnavailable": ("server", False),
     "close_all": ("server", False),
     "screenshot": ("browser", False),
+    "explore": ("explorer", False),  # these check for viser themselves
+    "Explorer": ("explorer", False),
+    "ViserViewer": ("viser_backend", False),
 }
 
 

@@ -51,6 +51,11 @@ def add_view_parser(subparsers) -> None:
                    help="write a PNG of the scene (headless Chromium)")
     s.add_argument("--open", action="store_true",
                    help="open the HTML file (or the live viewer) in the web browser")
+    s.add_argument("--backend", choices=("meshcat", "viser"), default="meshcat",
+                   help="live viewer: meshcat (default) or viser (stiffkit[explore]); "
+                   "--html and --screenshot always write the meshcat page")
+    s.add_argument("--port", type=int, default=8080,
+                   help="--backend viser: port on 127.0.0.1 (default 8080; 0: any free port)")
     s.set_defaults(func=run_view)
 
 
@@ -102,10 +107,16 @@ def run_view(args) -> int:
     """The ``stiffkit view`` handler."""
     from ..robot import load_robot
     from . import _require_meshcat
-
-    _require_meshcat()
     from .meshcat_backend import Viewer
 
+    offline = bool(args.html or args.screenshot)
+    live_viser = getattr(args, "backend", "meshcat") == "viser" and not offline
+    if live_viser:
+        from .viser_backend import ViserViewer, require_viser
+
+        require_viser()
+    else:
+        _require_meshcat()
     if (args.q is None) == (args.q_deg is None):
         raise InputError("give the configuration with exactly one of --q (rad) or --q-deg (deg)")
     q = np.array(_floats(args.q, "--q") if args.q is not None
@@ -113,8 +124,9 @@ def run_view(args) -> int:
     robot = load_robot(args.robot, spec=args.spec)
     wrench = _floats(args.wrench, "--wrench") if args.wrench else None
     data = load_map(args.map) if args.map else None
-    offline = bool(args.html or args.screenshot)
-    with Viewer(robot, server=not offline) as viewer:
+    viewer = ViserViewer(robot, port=args.port) if live_viser else Viewer(robot,
+                                                                          server=not offline)
+    with viewer:
         ov = viewer.show(q, wrench=wrench, method=args.method, frame=args.frame,
                          ellipsoid=None if args.ellipsoid == "none" else args.ellipsoid,
                          rotational=args.rotational, scale=args.scale,
@@ -142,11 +154,13 @@ def run_view(args) -> int:
                 screenshot(viewer.static_html(), args.screenshot)
                 print(f"wrote {args.screenshot}", file=sys.stderr)
             return 0
-        print(f"meshcat viewer: {viewer.url}  (Ctrl-C to stop)", file=sys.stderr)
+        print(f"{'viser' if live_viser else 'meshcat'} viewer: {viewer.url}  (Ctrl-C to stop)",
+              file=sys.stderr)
         if args.open:
             viewer.open()
         try:
-            while viewer.window.server is not None and viewer.window.server.alive:
+            while live_viser or (viewer.window.server is not None
+                                 and viewer.window.server.alive):
                 time.sleep(0.5)
         except KeyboardInterrupt:
             pass

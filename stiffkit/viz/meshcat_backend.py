@@ -19,7 +19,6 @@ the scene, so :meth:`Viewer.static_html` works with or without a live server.
 
 from __future__ import annotations
 
-import re
 import weakref
 from pathlib import Path
 
@@ -38,15 +37,12 @@ from .placements import (
     joint_placements,
     scene_points,
 )
+from .placements import safe_name as _safe
 
 __all__ = ["Viewer", "view", "ROOT"]
 
 ROOT = "stiffkit"
 _MESHCAT_PREFIX = "/meshcat/"
-
-
-def _safe(name: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_")
 
 
 def _material(rgba, **kw):

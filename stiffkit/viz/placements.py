@@ -8,13 +8,20 @@ the whole scene in view. All in the robot's world (base) frame [m].
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pinocchio as pin
 
 from .geometry import BEAM_PREFIX
 
-__all__ = ["geometry_transforms", "ghost_objects", "is_shape", "joint_placements",
+__all__ = ["safe_name", "geometry_transforms", "ghost_objects", "is_shape", "joint_placements",
            "scene_points", "fit_camera"]
+
+
+def safe_name(name: str) -> str:
+    """``name`` as one scene-path component (runs of other characters become ``_``)."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_")
 
 
 def is_shape(obj) -> bool:
