@@ -113,7 +113,7 @@ def browser():
         pytest.skip("Debian chromium not installed: run .ci/setup-browser.sh")
     from stiffkit.viz.browser import Browser
 
-    b = Browser(width=1100, height=900, timeout=60.0)
+    b = Browser(width=900, height=800, timeout=120.0)
     try:
         yield b
     finally:

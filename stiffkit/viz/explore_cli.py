@@ -13,6 +13,7 @@ import time
 import numpy as np
 
 from ..errors import InputError
+from .cli import _floats
 
 __all__ = ["add_explore_parser", "run_explore"]
 
@@ -48,13 +49,6 @@ def add_explore_parser(subparsers) -> None:
                    help="port on 127.0.0.1 (default 8080; 0: any free port)")
     s.add_argument("--open", action="store_true", help="open the page in the web browser")
     s.set_defaults(func=run_explore)
-
-
-def _floats(text: str, what: str) -> list[float]:
-    try:
-        return [float(v) for v in text.replace(" ", "").split(",") if v != ""]
-    except ValueError:
-        raise InputError(f"{what}: expected comma-separated numbers, got {text!r}") from None
 
 
 def run_explore(args) -> int:

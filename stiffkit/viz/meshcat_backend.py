@@ -35,6 +35,7 @@ from .placements import (
     ghost_objects,
     is_shape,
     joint_placements,
+    legend_items,
     scene_points,
 )
 from .placements import safe_name as _safe
@@ -361,10 +362,7 @@ class Viewer:
     # ----------------------------------------------------------------- legend
     def legend_items(self) -> list:
         """``(RGBA, text)`` lines of the legend (scales and exaggeration stated)."""
-        items = list(self._overlays.legend) if self._overlays is not None else []
-        if self._cloud is not None:
-            items.append(((0.267, 0.005, 0.329, 1.0), self._cloud.label))
-        return items
+        return legend_items(self._overlays, self._cloud)
 
     def legend_png(self) -> bytes:
         """The legend image (PNG)."""

@@ -16,7 +16,7 @@ import pinocchio as pin
 from .geometry import BEAM_PREFIX
 
 __all__ = ["safe_name", "geometry_transforms", "ghost_objects", "is_shape", "joint_placements",
-           "scene_points", "fit_camera"]
+           "scene_points", "fit_camera", "legend_items"]
 
 
 def safe_name(name: str) -> str:
@@ -107,3 +107,12 @@ def fit_camera(points, arm_points, *, target=None,
     across = np.linalg.norm(rel - np.outer(along, direction), axis=1)
     fit = along + across / (0.85 * np.tan(np.radians(0.5 * fov_deg)))
     return target + max(float(np.max(fit)), 0.2) * direction, target
+
+
+def legend_items(overlays=None, cloud=None) -> list:
+    """``(RGBA, text)`` legend lines of a scene: the overlays' (scales and exaggeration
+    stated) and the map's."""
+    items = list(overlays.legend) if overlays is not None else []
+    if cloud is not None:
+        items.append(((0.267, 0.005, 0.329, 1.0), cloud.label))
+    return items

@@ -38,7 +38,13 @@ from ..errors import InputError, MissingExtra
 from .geometry import visual_model
 from .legend import legend_png
 from .overlays import build_overlays, point_cloud_overlay
-from .placements import fit_camera, geometry_transforms, ghost_objects, joint_placements
+from .placements import (
+    fit_camera,
+    geometry_transforms,
+    ghost_objects,
+    joint_placements,
+    legend_items,
+)
 from .placements import safe_name as _safe
 from .placements import scene_points as _scene_points
 
@@ -531,10 +537,7 @@ class ViserViewer:
     # ----------------------------------------------------------------- legend
     def legend_items(self) -> list:
         """``(RGBA, text)`` lines of the legend (scales and exaggeration stated)."""
-        items = list(self._overlays.legend) if self._overlays is not None else []
-        if self._cloud is not None:
-            items.append(((0.267, 0.005, 0.329, 1.0), self._cloud.label))
-        return items
+        return legend_items(self._overlays, self._cloud)
 
     def legend_png(self, *, title: str | None = None) -> bytes:
         """The legend image (PNG): the meshcat backend's, with the map's colour bar."""
