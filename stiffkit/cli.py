@@ -11,10 +11,16 @@ import json
 import math
 import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 
+from ._cli_args import ArgumentParser, add_overwrite_flag, check_output, number_list
+from ._cli_joints import (
+    add_configuration_options,
+    format_configuration,
+    limit_warnings_hidden,
+    read_configuration,
+)
 from .errors import ClosureIgnoredWarning, InputError, JointLimitWarning, StiffkitError
 from .frames import LOCAL, LOCAL_WORLD_ALIGNED
 
@@ -22,14 +28,6 @@ __all__ = ["main"]
 
 _REFERENCE = {"world-aligned": LOCAL_WORLD_ALIGNED, "local": LOCAL}
 _LABELS = ["x", "y", "z", "rx", "ry", "rz"]
-
-
-def _floats(text: str, what: str) -> list[float]:
-    try:
-        values = [float(v) for v in text.replace(" ", "").split(",") if v != ""]
-    except ValueError:
-        raise InputError(f"{what}: expected comma-separated numbers, got {text!r}") from None
-    return values
 
 
 def _load(args):
@@ -119,12 +117,10 @@ def _info(args) -> int:
 def _spec(args) -> int:
     from .template import spec_template
 
+    out = check_output(args.output, overwrite=args.overwrite)
     robot = _load(args)
     text = spec_template(robot)
-    if args.output:
-        out = Path(args.output)
-        if out.exists() and not args.force:
-            raise InputError(f"{str(out)!r} exists; pass --force to overwrite it")
+    if out is not None:
         out.write_text(text, encoding="utf-8")
         print(f"wrote {out} (every value is an ESTIMATE to replace)", file=sys.stderr)
     else:
@@ -153,47 +149,43 @@ def _stiffness(args) -> int:
         if args.budget:
             raise InputError("--budget is a linear breakdown; drop --loaded")
     robot = _load(args)
-    if (args.q is None) == (args.q_deg is None):
-        raise InputError("give the configuration with exactly one of --q (rad) or --q-deg (deg)")
-    q = np.array(_floats(args.q, "--q") if args.q is not None
-                 else np.radians(_floats(args.q_deg, "--q-deg")))
-    if args.q_deg is not None and robot.nq != robot.nv and q.size == robot.nq:
-        raise InputError("--q-deg takes one angle per joint (nv values), not cos/sin pairs")
+    q, hinted = read_configuration(robot, q=args.q, q_deg=args.q_deg)
+    wrench = None if args.wrench is None else number_list(args.wrench, "--wrench")
     rf = _REFERENCE[args.reference_frame]
     kwargs = dict(frame=args.frame, method=args.method, reference_frame=rf, mesh=args.mesh)
-    if args.wrench is not None or args.gravity:
-        wrench = None if args.wrench is None else _floats(args.wrench, "--wrench")
-        d = api.deflection(robot, q, wrench, gravity=args.gravity, loaded=args.loaded, **kwargs)
-        result, out = d.result, d.to_dict()
-        if args.loaded:
-            out["loaded"] = result.details["equilibrium"].to_dict()
-    else:
-        d = None
-        result = api.cartesian_stiffness(robot, q, **kwargs)
-        out = result.to_dict()
-    if "mesh" in result.details:
-        out["mesh"] = result.details["mesh"]
-    loads = None
-    if result.method == "components" and d is not None and not d.gravity:
-        from .methods.components import component_loads
+    with limit_warnings_hidden(hinted):
+        if args.wrench is not None or args.gravity:
+            d = api.deflection(robot, q, wrench, gravity=args.gravity, loaded=args.loaded,
+                               **kwargs)
+            result, out = d.result, d.to_dict()
+            if args.loaded:
+                out["loaded"] = result.details["equilibrium"].to_dict()
+        else:
+            d = None
+            result = api.cartesian_stiffness(robot, q, **kwargs)
+            out = result.to_dict()
+        if "mesh" in result.details:
+            out["mesh"] = result.details["mesh"]
+        loads = None
+        if result.method == "components" and d is not None and not d.gravity:
+            from .methods.components import component_loads
 
-        loads = component_loads(d)
-        out["components"] = {n: {"wrench": w.tolist(), "displacement": x.tolist()} for n, w, x
-                             in zip(loads.names, loads.wrenches, loads.displacements,
-                                    strict=True)}
-    budget = None
-    if args.budget:
-        from .budget import compliance_budget
+            loads = component_loads(d)
+            out["components"] = {n: {"wrench": w.tolist(), "displacement": x.tolist()}
+                                 for n, w, x in zip(loads.names, loads.wrenches,
+                                                    loads.displacements, strict=True)}
+        budget = None
+        if args.budget:
+            from .budget import compliance_budget
 
-        budget = compliance_budget(d if d is not None else result)
-        out["budget"] = budget.to_dict()
+            budget = compliance_budget(d if d is not None else result)
+            out["budget"] = budget.to_dict()
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
     print(f"robot {robot.name}, method {result.method}, frame {result.frame!r}, "
           f"reference frame {result.reference_frame}")
-    print("q = [" + ", ".join(f"{v:.6g}" for v in result.q) + "] rad/m  ("
-          + ", ".join(f"{np.degrees(v):.4g}°" for v in result.q) + ")")
+    print(f"q = {format_configuration(robot, result.q)}")
     print(f"rank of C: {result.rank}")
     if "mesh" in result.details:
         print("msa mesh: " + (", ".join(f"{k} {v}" for k, v in result.details["mesh"].items())
@@ -203,7 +195,7 @@ def _stiffness(args) -> int:
         print(f"loaded mode (dead load): {eq.iterations} Newton iterations, {eq.load_steps} load "
               f"step(s), smallest normalised eigenvalue of K_t {eq.min_eigenvalue:.4g}; C is the "
               "tangent compliance at the deflected frame")
-        print("deflected q = [" + ", ".join(f"{v:.6g}" for v in eq.q_deflected) + "]")
+        print(f"deflected q = {format_configuration(robot, eq.q_deflected)}")
     if result.has_stiffness:
         print("stiffness K  [rows: force N (x, y, z) / moment N·m (rx, ry, rz); "
               "cols: displacement m / rotation rad]")
@@ -234,6 +226,11 @@ def _slider_crank(args) -> int:
 
     if not (args.step > 0 and math.isfinite(args.step)):
         raise InputError(f"--step must be a positive angle in degrees, got {args.step}")
+    if args.plot:  # before the table is computed and printed
+        from ._optional import require
+
+        require("matplotlib", needed_for="slider-crank --plot")
+        check_output(args.plot, overwrite=True)
     theta = np.radians(np.arange(0.0, 360.0 + 1e-9, args.step))
     res = slider_crank_reactions(theta, rpm=args.rpm)
     if args.json:
@@ -262,7 +259,7 @@ def _parser() -> argparse.ArgumentParser:
     from . import __version__
     from .stiffness import METHOD_NAMES
 
-    p = argparse.ArgumentParser(
+    p = ArgumentParser(
         prog="stiffkit",
         description="How much a robot bends under load: Cartesian stiffness from a URDF and a "
         "stiffness spec. ROBOT is a URDF file, a bundled model name or an example-robot-data "
@@ -280,15 +277,14 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("spec", help="write a stiffness-spec template (values are estimates)")
     s.add_argument("robot", metavar="ROBOT")
     s.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
-    s.add_argument("--force", action="store_true", help="overwrite FILE")
+    add_overwrite_flag(s, force_alias=True)
     s.set_defaults(func=_spec)
 
     s = sub.add_parser("stiffness", help="Cartesian stiffness/compliance (and deflection)")
     s.add_argument("robot", metavar="ROBOT")
     s.add_argument("--spec", metavar="FILE", help="stiffness spec (TOML)")
     s.add_argument("--frame", metavar="NAME", help="result frame (default: the spec's tip)")
-    s.add_argument("--q", metavar="V,V,...", help="configuration [rad or m]")
-    s.add_argument("--q-deg", metavar="V,V,...", help="configuration [deg] (revolute joints)")
+    add_configuration_options(s)
     s.add_argument("--method", default="joints", metavar="METHOD",
                    help=f"compliance method: {', '.join(METHOD_NAMES)} (default joints)")
     s.add_argument("--wrench", metavar="FX,FY,FZ,MX,MY,MZ",

@@ -27,7 +27,7 @@ Self-weight (``gravity=``):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -116,12 +116,17 @@ class LoadResponse:
         [rad or m].
     contributions : dict of str to ndarray (6,)
         Each joint's, bearing's and link piece's part of ``displacement``.
+    elements : dict of str to ndarray (6,)
+        The same parts summed per compliant element as :func:`stiffkit.links.compliant_elements`
+        names them (``joint <name>``, ``bearing <joint>``, ``link <name>[<segment>]``), the
+        elements of :mod:`stiffkit.budget`.
     """
 
     displacement: np.ndarray
     joint_torque: np.ndarray
     joint_deflection: np.ndarray
     contributions: dict
+    elements: dict = field(default_factory=dict)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -250,8 +255,9 @@ def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, 
     for j in robot.joints:
         if dq[j.idx_v] != 0.0:
             contributions[f"joint {j.name}"] = J[:, j.idx_v] * dq[j.idx_v]
+    elements = dict(contributions)
     if not links:
-        return LoadResponse(dx, tau, dq, contributions)
+        return LoadResponse(dx, tau, dq, contributions, elements)
     for e in compliant_elements(robot, frame):
         if e.kind not in ("bearing", "matrix"):
             continue
@@ -262,15 +268,16 @@ def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, 
             w = world.wrench_beyond_joint(e.joint_id, oMe.translation)
         R = oMe.rotation
         u = e.compliance @ np.concatenate([R.T @ w[:3], R.T @ w[3:]])
-        contributions[e.name] = _carry(R, oMe.translation, p_tip, u)
+        contributions[e.name] = elements[e.name] = _carry(R, oMe.translation, p_tip, u)
         dx = dx + contributions[e.name]
     beams = _beam_links(robot)
     path = path_joints(robot, fr.parentJoint)
     for k, jid in enumerate(path):
         if jid in beams:
             target = _joint_anchor(model, world, path[k + 1]) if k + 1 < len(path) else p_tip
-            dx = dx + _link_pieces(robot, beams[jid], jid, world, target, p_tip, contributions)
-    return LoadResponse(dx, tau, dq, contributions)
+            dx = dx + _link_pieces(robot, beams[jid], jid, world, target, p_tip, contributions,
+                                   elements)
+    return LoadResponse(dx, tau, dq, contributions, elements)
 
 
 def _matrix_wrench(robot: Robot, world: _World, e, o: np.ndarray) -> np.ndarray:
@@ -304,8 +311,9 @@ def _carry(R: np.ndarray, origin: np.ndarray, p_tip: np.ndarray, u: np.ndarray) 
     return np.concatenate([du + _cross(dphi, p_tip - origin), dphi])
 
 
-def _link_pieces(robot, link, jid, world, target, p_tip, contributions) -> np.ndarray:
-    """Tip displacement from the pieces of ``link``'s centre line up to ``target``."""
+def _link_pieces(robot, link, jid, world, target, p_tip, contributions, elements) -> np.ndarray:
+    """Tip displacement from the pieces of ``link``'s centre line up to ``target`` (each
+    piece in ``contributions``, summed per centre-line segment in ``elements``)."""
     model = robot.model
     ls = robot.spec.links[link]
     mat, sec = ls.material, ls.section
@@ -344,6 +352,8 @@ def _link_pieces(robot, link, jid, world, target, p_tip, contributions) -> np.nd
         u += C @ np.concatenate([R.T @ w[:3], R.T @ w[3:]])
         d = _carry(R, b, p_tip, u)
         contributions[f"link {link}[{s0:.4g}-{s1:.4g} m]"] = d
+        segment = f"link {link}[{k}]"
+        elements[segment] = elements.get(segment, 0.0) + d
         dx += d
     return dx
 

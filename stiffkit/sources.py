@@ -220,8 +220,10 @@ def resolve_source(source: str | os.PathLike, package_dirs=None) -> UrdfSource:
         return UrdfSource(_model_name(root, fmt), xml, path, "file", extra_dirs + (path.parent,),
                           None, fmt, root)
     if exists:
-        raise RobotSourceError(f"{text!r} is not a regular file (a directory or a device), so "
-                               "not a URDF file")
+        from ._paths import describe_path
+
+        raise RobotSourceError(f"{text!r} is {describe_path(path)}, not a regular file, so not "
+                               "a URDF file")
     if text in bundled_models():
         p = bundled_dir() / f"{text}.urdf"
         xml = _read(p)

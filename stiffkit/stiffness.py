@@ -203,8 +203,10 @@ def _loaded(robot, q, wrench, frame, method, reference_frame, gravity) -> Deflec
     return eq.to_deflection()
 
 
-def _with_gravity(robot: Robot, result: CartesianStiffness, c, w, gravity: str, mesh=None):
-    from .loads import PointLoad, gravity_loads, load_response
+def _load_setup(robot: Robot, result: CartesianStiffness, w, gravity: str | None):
+    """Self-weight and the frame's wrench as point and line loads, and the block-diagonal
+    rotation from the result's reference-frame axes to world axes."""
+    from .loads import PointLoad, gravity_loads
 
     state = result.details["_state"]
     g = np.array(robot.model.gravity.linear)
@@ -216,6 +218,13 @@ def _with_gravity(robot: Robot, result: CartesianStiffness, c, w, gravity: str, 
     if np.any(w):
         points = [*points, PointLoad(int(fr.parentJoint), np.array(fr.placement.translation),
                                      T @ w, "wrench")]
+    return state, points, lines, T
+
+
+def _with_gravity(robot: Robot, result: CartesianStiffness, c, w, gravity: str, mesh=None):
+    from .loads import load_response
+
+    state, points, lines, T = _load_setup(robot, result, w, gravity)
     if result.method == "msa":
         from .methods.msa import msa_load_response
 
@@ -225,3 +234,20 @@ def _with_gravity(robot: Robot, result: CartesianStiffness, c, w, gravity: str, 
     resp = load_response(robot, state, result.frame, points, lines, c,
                          links=result.method != "joints")
     return T.T @ resp.displacement, resp.joint_torque, resp.joint_deflection
+
+
+def deflection_parts(d: Deflection) -> dict[str, np.ndarray]:
+    """Each compliant element's part [m, rad] of ``d.displacement`` (reference-frame axes):
+    ``joint <name>``, ``bearing <joint>``, ``link <name>[<segment>]`` (methods joints, vjm;
+    linear, not loaded mode). The parts add up to the displacement."""
+    from .loads import load_response
+
+    result = d.result
+    if result.method not in ("joints", "vjm") or "equilibrium" in result.details:
+        raise InputError("deflection parts are a linear breakdown of methods 'joints' and "
+                         f"'vjm' (not loaded mode); got method {result.method!r}")
+    robot = result.details["_state"].robot
+    state, points, lines, T = _load_setup(robot, result, d.wrench, d.gravity)
+    resp = load_response(robot, state, result.frame, points, lines,
+                         result.details["joint_compliance"], links=result.method != "joints")
+    return {name: T.T @ v for name, v in resp.elements.items()}

@@ -44,7 +44,14 @@ def test_spec_template_to_file(capsys, tmp_path):
     text = target.read_text()
     assert "[joints.shoulder_pan_joint]" in text
     code, _, err = run(capsys, "spec", "ur5", "-o", str(target))
-    assert code == 2 and "--force" in err
+    assert code == 2 and "pass --overwrite to replace it" in err
+    target.write_text("old")
+    code, _, err = run(capsys, "spec", "ur5", "-o", str(target), "--overwrite")
+    assert code == 0 and "[joints.shoulder_pan_joint]" in target.read_text()
+    target.write_text("old")  # the old name still works, and says it is deprecated
+    code, _, err = run(capsys, "spec", "ur5", "-o", str(target), "--force")
+    assert code == 0 and "--force is deprecated; use --overwrite" in err
+    assert "[joints.shoulder_pan_joint]" in target.read_text()
 
 
 def test_stiffness_json_keys_and_values(capsys):
@@ -98,8 +105,10 @@ def test_errors_are_one_line_exit_2(capsys, argv, match):
 
 
 def test_limit_warning_on_stderr(capsys):
-    code, _, err = run(capsys, "stiffness", "planar_2r", "--q", "4,0")
-    assert code == 0 and "stiffkit: warning: joint 'joint1' at 4 rad is outside" in err
+    """Outside the limits as radians and as degrees (400° > 180°): the per-joint warning."""
+    code, _, err = run(capsys, "stiffness", "planar_2r", "--q", "400,0")
+    assert code == 0 and "stiffkit: warning: joint 'joint1' at 400 rad is outside" in err
+    assert "--q-deg" not in err
 
 
 def test_entry_point_and_demo():

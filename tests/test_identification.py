@@ -374,7 +374,7 @@ def test_designed_experiment_beats_random(fanuc):
         k, l_ = np.divmod(pick, 6)
         random_conds.append(_scaled_cond(fanuc, cand[k], loads[l_]))
     assert plan.condition < np.median(random_conds)
-    d_plan = plan_experiment(fanuc, candidates=150, choose=10, seed=3)
+    d_plan = plan_experiment(fanuc, candidates=150, choose=10, loads=1000.0, seed=3)
     assert d_plan.log_det >= plan.log_det - 1e-9 and d_plan.condition < np.median(random_conds)
 
 
@@ -456,11 +456,90 @@ def test_cli_identify_round_trip(tmp_path, capsys):
 def test_cli_plan_experiment(tmp_path, capsys):
     out = tmp_path / "plan.csv"
     assert cli("plan-experiment", "fanuc_r2000ic", "--candidates", 40, "--choose", 8,
-               "--seed", 2, "--force", 500, "-o", out) == 0
+               "--seed", 2, "--force", 500, "--moment", 0, "-o", out) == 0
     text = capsys.readouterr()[0]
     assert "condition number" in text and "rad" in text
+    assert "candidate loads: ±500 N along world x, y, z\n" in text
     header = out.read_text().splitlines()[0].split(",")
     assert header[:2] == ["sample", "q_J1"] and header[-3:] == ["dx", "dy", "dz"]
     rows = [line.split(",") for line in out.read_text().splitlines()[1:]]
     forces = np.array([[float(v) for v in r[7:10]] for r in rows])
     np.testing.assert_allclose(np.abs(forces).sum(axis=1), 500.0)
+    # with moments: every row is one force of 500 N or one moment of 80 N·m along an axis
+    assert cli("plan-experiment", "fanuc_r2000ic", "--candidates", 40, "--choose", 8,
+               "--seed", 2, "--force", 500, "--moment", 80, "-o", out, "--overwrite") == 0
+    assert "±500 N along world x, y, z and ±80 N·m about them" in capsys.readouterr()[0]
+    rows = [line.split(",") for line in out.read_text().splitlines()[1:]]
+    w = np.abs(np.array([[float(v) for v in r[7:13]] for r in rows]))
+    assert np.all(np.count_nonzero(w, axis=1) == 1)
+    assert set(w.sum(axis=1)) <= {500.0, 80.0}
+
+
+# ----------------------------------------------------------------------------- plan checks
+def test_plan_names_the_joint_it_cannot_identify(ur5):
+    """UR5 measured by translation at tool0: tool0 lies on wrist_3's axis (distance from the
+    axis computed here from Pinocchio's placements), so a force there does not load wrist_3 and
+    its rotation does not move the point. The plan warns and names it; measuring rotations too,
+    with the default loads (moments included), identifies all six joints."""
+    import warnings
+
+    import pinocchio as pin
+
+    from stiffkit.identification.design import PlanWarning
+
+    model, data = ur5.model, ur5.model.createData()
+    q = np.array([0.3, -1.0, 1.2, -0.8, 0.5, 0.2])
+    pin.framesForwardKinematics(model, data, q)
+    oMj = data.oMi[model.getJointId("wrist_3_joint")]
+    axis = oMj.rotation @ ur5.joint("wrist_3_joint").axis
+    p = data.oMf[model.getFrameId("tool0")].translation
+    assert np.linalg.norm(np.cross(p - oMj.translation, axis)) < 1e-12
+    with pytest.warns(PlanWarning, match=r"only 5 of 6 .*wrist_3_joint: its motion does not "
+                      r"move the measured translation of 'tool0'.*components='full'"):
+        plan = plan_experiment(ur5, candidates=60, choose=12)
+    assert plan.rank == 5 and list(plan.unidentifiable) == ["wrist_3_joint"]
+    assert "NOT IDENTIFIABLE: wrist_3_joint" in plan.table()
+    assert plan.to_dict()["unidentifiable"] == dict(plan.unidentifiable)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PlanWarning)
+        full = plan_experiment(ur5, candidates=60, choose=12, components="full")
+    assert full.rank == 6 and not full.unidentifiable and np.isfinite(full.condition)
+    with pytest.warns(PlanWarning, match=r"no candidate load acts on it .*apply moments too"):
+        plan_experiment(ur5, candidates=60, choose=12, components="full", loads=50.0)
+
+
+def test_default_probe_load_suits_the_robot(ur5, tmp_path):
+    """The default force is a fifth of the robot's weight (masses summed here from the URDF
+    text, g = 9.81 m/s²) rounded down to two digits: 41 N for the UR5, below its rated
+    payload of 5 kg (49 N, Universal Robots' UR5 data sheet) where 1000 N was 20 times over.
+    Moments: that force at a tenth of the robot's size. A URDF without masses asks for one."""
+    import xml.etree.ElementTree as ET
+
+    from stiffkit.identification.design import default_probe_force, probe_loads
+
+    mass = sum(float(m.get("value")) for m in ET.fromstring(ur5.source.xml).iter("mass"))
+    weight = mass * 9.81
+    force = default_probe_force(ur5)
+    assert force == 41.0 and force <= 0.2 * weight < force + 1.0 and force < 5 * 9.81
+    w = probe_loads(ur5)
+    np.testing.assert_array_equal(np.abs(w[:6, :3]).sum(axis=1), force)
+    lever = 0.1 * ur5.length_scale
+    assert np.all(w[:6, 3:] == 0) and np.all(w[6:, :3] == 0)
+    assert 0.99 * force * lever <= np.abs(w[6:, 3:]).sum(axis=1).min() <= force * lever
+    assert probe_loads(ur5, moment=0).shape == (6, 6)
+    bare = stiffkit.load_robot('<robot name="bare"><link name="a"/><link name="b"/>'
+                               '<joint name="j" type="continuous"><parent link="a"/>'
+                               '<child link="b"/><axis xyz="0 0 1"/></joint></robot>')
+    with pytest.raises(stiffkit.InputError, match=r"no masses .*--force N"):
+        default_probe_force(bare)
+
+
+def test_readme_plan_experiment_example_is_full_rank(capsys):
+    """The README's plan-experiment command identifies every joint, and says so."""
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    line = next(s for s in readme.splitlines() if s.startswith("stiffkit plan-experiment"))
+    argv = line.split("#")[0].split()[2:]
+    assert argv[:1] == ["ur5"]
+    assert cli("plan-experiment", *argv) == 0
+    out = capsys.readouterr()[0]
+    assert "rank 6 of 6" in out and "NOT IDENTIFIABLE" not in out

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import json
 import sys
-from pathlib import Path
 
-from ..errors import InputError
+from .._cli_args import add_overwrite_flag, check_output
 
 __all__ = ["add_identify_parsers", "identify_command", "plan_experiment_command"]
 
@@ -21,21 +20,12 @@ def _load(args):
     return load_robot(args.robot, spec=getattr(args, "spec", None))
 
 
-def _check_output(path: str | None, overwrite: bool) -> Path | None:
-    if path is None:
-        return None
-    out = Path(path)
-    if out.exists() and not overwrite:
-        raise InputError(f"{str(out)!r} exists; pass --overwrite to replace it")
-    return out
-
-
 def identify_command(args) -> int:
     """``stiffkit identify ROBOT --measurements FILE.csv [...]``."""
     from .fit import identify_joint_stiffness
     from .spec_writer import identified_spec_toml
 
-    out = _check_output(args.output, args.overwrite)
+    out = check_output(args.output, overwrite=args.overwrite)
     robot = _load(args)
     result = identify_joint_stiffness(
         robot, args.measurements, frame=args.frame, components=args.components,
@@ -59,12 +49,13 @@ def identify_command(args) -> int:
 
 def plan_experiment_command(args) -> int:
     """``stiffkit plan-experiment ROBOT --candidates N --choose M [...]``."""
-    from .design import plan_experiment
+    from .design import plan_experiment, probe_loads
 
-    out = _check_output(args.output, args.overwrite)
+    out = check_output(args.output, overwrite=args.overwrite)
     robot = _load(args)
+    loads = probe_loads(robot, force=args.force, moment=args.moment)
     plan = plan_experiment(robot, candidates=args.candidates, choose=args.choose,
-                           loads=args.force, criterion=args.criterion, seed=args.seed,
+                           loads=loads, criterion=args.criterion, seed=args.seed,
                            frame=args.frame, components=args.components)
     if out is not None:
         plan.write_csv(out)
@@ -73,6 +64,10 @@ def plan_experiment_command(args) -> int:
     if args.json:
         print(json.dumps(plan.to_dict(), indent=2))
         return 0
+    moments = f" and ±{loads[6, 3]:g} N·m about them" if len(loads) > 6 else ""
+    print(f"candidate loads: ±{loads[0, 0]:g} N along world x, y, z{moments}"
+          + ("" if args.force is not None else " (scaled to the robot's mass; --force, --moment "
+             "to change)"))
     print(plan.table())
     if out is None:
         print("(pass -o PLAN.csv to write the CSV template to fill in)")
@@ -102,14 +97,17 @@ def add_identify_parsers(subparsers) -> None:
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument("-o", "--output", metavar="SPEC.toml",
                    help="write the spec with the identified joint stiffness")
-    s.add_argument("--overwrite", action="store_true", help="replace an existing -o file")
+    add_overwrite_flag(s)
     s.set_defaults(func=identify_command)
 
     s = subparsers.add_parser(
         "plan-experiment", help="choose poses and loads for a stiffness identification",
         description="Pick --choose configuration/load pairs from --candidates random "
-        "configurations (within the joint limits) × loads ±F along world x, y, z so that the "
-        "identification is best conditioned; writes the CSV template to fill in.",
+        "configurations (within the joint limits) × loads ±F along and ±M about world x, y, z "
+        "so that the identification is best conditioned; writes the CSV template to fill in. "
+        "A joint whose axis passes through the measured point (a last wrist joint) needs the "
+        "moments and --components full; a plan that cannot identify every joint says which "
+        "and why.",
     )
     s.add_argument("robot", metavar="ROBOT")
     s.add_argument("--spec", metavar="FILE", help="stiffness spec (TOML; for the tip frame)")
@@ -118,12 +116,16 @@ def add_identify_parsers(subparsers) -> None:
     s.add_argument("--choose", type=int, default=12, metavar="M",
                    help="measurements to choose (12)")
     s.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the draw (0)")
-    s.add_argument("--force", type=float, default=1000.0, metavar="N",
-                   help="load magnitude [N] along ±x, ±y, ±z (1000)")
+    s.add_argument("--force", type=float, metavar="N",
+                   help="force magnitude [N] along ±x, ±y, ±z (default: a fifth of the robot's "
+                   "weight, about its payload)")
+    s.add_argument("--moment", type=float, metavar="N·m",
+                   help="moment magnitude [N·m] about ±x, ±y, ±z (default: the force at a lever "
+                   "of a tenth of the robot's size; 0: forces only)")
     s.add_argument("--criterion", choices=("D", "condition"), default="D")
     s.add_argument("--frame", metavar="NAME", help="measured frame (default: the spec's tip)")
     s.add_argument("--components", choices=("translation", "full"), default="translation")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument("-o", "--output", metavar="PLAN.csv", help="write the CSV template")
-    s.add_argument("--overwrite", action="store_true", help="replace an existing -o file")
+    add_overwrite_flag(s)
     s.set_defaults(func=plan_experiment_command)

@@ -18,13 +18,24 @@ A candidate experiment is one configuration ``q`` and one wrench ``w`` at the me
 
 Both use the information matrix with columns scaled once by the RMS column norms over all
 candidates, so the regularisation ``δ`` treats every unknown alike.
+
+The default candidate loads (:func:`probe_loads`) suit the robot: forces ``±F`` along the world
+axes with ``F`` a fifth of the robot's weight (about its payload: UR5 5 kg of 18 kg, FANUC
+R-2000iC/165F 165 kg of 1090 kg), and moments ``±F ℓ`` about them with a lever ``ℓ`` of a
+tenth of the robot's size. A force at the measured point cannot load a joint whose axis passes
+through that point (the last wrist joint of most arms), and that joint's rotation does not move
+the point: only moments and measured rotations (``components="full"``) identify it. A plan that
+cannot identify every joint warns (:class:`PlanWarning`), naming the joints and why.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 
@@ -38,11 +49,22 @@ from .measurements import measurements_template
 from .observation import _check_components
 from .solve import RANK_RTOL, scaled_singular_values
 
-__all__ = ["ExperimentPlan", "plan_experiment", "axis_loads", "CRITERIA"]
+__all__ = ["ExperimentPlan", "plan_experiment", "axis_loads", "probe_loads",
+           "default_probe_force", "PlanWarning", "CRITERIA"]
 
 CRITERIA = ("D", "condition")
 _MAX_PASSES = 20
+#: Default probe force: this fraction of the robot's weight (about a serial arm's payload).
+PROBE_WEIGHT_FRACTION = 0.2
+#: Default moment lever: this fraction of the robot's size (``Robot.length_scale``).
+PROBE_LEVER_FRACTION = 0.1
+#: A joint column (torque or motion) below this fraction of ``|J_i| |w|`` counts as zero.
+_ZERO = 1e-9
 
+
+class PlanWarning(UserWarning):
+    """An experiment plan cannot identify every joint compliance (the message says which and
+    why)."""
 
 
 
@@ -71,6 +93,8 @@ class ExperimentPlan:
         Which candidate configuration and which load each experiment uses.
     components : str
     seed : int or None
+    unidentifiable : mapping of str to str
+        Joints the plan cannot identify, each with the reason (empty when ``rank == nv``).
     """
 
     robot: str
@@ -86,12 +110,14 @@ class ExperimentPlan:
     load_index: np.ndarray
     components: str = "translation"
     seed: int | None = None
+    unidentifiable: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for key in ("q", "wrench"):
             object.__setattr__(self, key, _readonly(getattr(self, key)))
         for key in ("candidate_index", "load_index"):
             object.__setattr__(self, key, _readonly(getattr(self, key), int))
+        object.__setattr__(self, "unidentifiable", MappingProxyType(dict(self.unidentifiable)))
 
     def __len__(self) -> int:
         return int(self.q.shape[0])
@@ -117,6 +143,7 @@ class ExperimentPlan:
             "log_det": self.log_det, "rank": self.rank,
             "condition": "inf" if math.isinf(self.condition) else self.condition,
             "components": self.components, "seed": self.seed,
+            "unidentifiable": dict(self.unidentifiable),
             "units": {"q": "rad (revolute) or m (prismatic)", "wrench": "N, N·m"},
         }
 
@@ -135,6 +162,8 @@ class ExperimentPlan:
         lines.append(f"q in rad (m for prismatic joints); rank {self.rank} of "
                      f"{len(self.joint_names)}, condition number {cond} (columns scaled to unit "
                      f"norm), log det {self.log_det:.4g}")
+        for name, why in self.unidentifiable.items():
+            lines.append(f"NOT IDENTIFIABLE: {name}: {why}")
         return "\n".join(lines)
 
 
@@ -144,6 +173,42 @@ def axis_loads(force: float) -> np.ndarray:
     w = np.zeros((6, 6))
     for a in range(3):
         w[2 * a, a], w[2 * a + 1, a] = force, -force
+    return w
+
+
+def _round_down(x: float) -> float:
+    """``x`` rounded down to two significant digits."""
+    e = math.floor(math.log10(x)) - 1
+    return math.floor(x / 10.0**e * (1 + 1e-12)) * 10.0**e
+
+
+def default_probe_force(robot: Robot) -> float:
+    """A probe force [N] that suits ``robot``: :data:`PROBE_WEIGHT_FRACTION` of its weight
+    (URDF masses × |g|), rounded down to two significant digits (UR5: 41 N)."""
+    mass = float(sum(Y.mass for Y in robot.model.inertias))
+    g = float(np.linalg.norm(robot.model.gravity.linear))
+    if not (mass > 0.0 and g > 0.0):
+        raise InputError(f"robot {robot.name!r} has no masses in its URDF to scale the probe "
+                         "load to; give the load magnitude (loads=F [N], --force N)")
+    return _round_down(PROBE_WEIGHT_FRACTION * mass * g)
+
+
+def probe_loads(robot: Robot, *, force: float | None = None,
+                moment: float | None = None) -> np.ndarray:
+    """Candidate wrenches (12, 6) [N, N·m]: ``±force`` along world x, y, z, then ``±moment``
+    about them.
+
+    ``force`` defaults to :func:`default_probe_force`; ``moment`` to ``force`` times a lever of
+    :data:`PROBE_LEVER_FRACTION` of the robot's size, rounded down to two significant digits
+    (UR5: 41 N and 5.4 N·m). ``moment=0`` gives the six forces only.
+    """
+    force = default_probe_force(robot) if force is None else positive_number("force", force, "N")
+    if moment is None:
+        moment = _round_down(force * PROBE_LEVER_FRACTION * float(robot.length_scale))
+    moment = positive_number("moment", moment, "N·m", allow_zero=True)
+    w = axis_loads(force)
+    if moment > 0.0:
+        w = np.vstack([w, np.roll(axis_loads(moment), 3, axis=1)])
     return w
 
 
@@ -163,7 +228,9 @@ def _candidates(robot: Robot, candidates, rng) -> np.ndarray:
     return q
 
 
-def _loads(loads) -> np.ndarray:
+def _loads(robot, loads) -> np.ndarray:
+    if loads is None:
+        return probe_loads(robot)
     if isinstance(loads, (int, float)) and not isinstance(loads, bool):
         return axis_loads(float(loads))
     w = np.array(loads, dtype=float)
@@ -177,14 +244,53 @@ def _loads(loads) -> np.ndarray:
     return w
 
 
-def _blocks(robot, q, wrench, frame, rows) -> np.ndarray:
-    """A (K, L, rows, nv): one Jacobian per configuration, all loads."""
-    out = np.empty((len(q), len(wrench), rows, robot.nv))
-    for k, qk in enumerate(q):
-        J = KinematicState(robot, qk).frame_jacobian(frame, LOCAL_WORLD_ALIGNED)
-        tau = wrench @ J  # (L, nv): τ_l = Jᵀ w_l
-        out[k] = J[None, :rows, :] * tau[:, None, :]
-    return out
+def _jacobians(robot, q, frame) -> np.ndarray:
+    """(K, 6, nv) world-aligned frame Jacobians, one per configuration."""
+    return np.array([KinematicState(robot, qk).frame_jacobian(frame, LOCAL_WORLD_ALIGNED)
+                     for qk in q]).reshape(len(q), 6, robot.nv)
+
+
+def _blocks(J: np.ndarray, wrench: np.ndarray, rows: int) -> np.ndarray:
+    """A (K, L, rows, nv) from the Jacobians (K, 6, nv) and the loads (L, 6)."""
+    tau = np.einsum("lr,krn->kln", wrench, J)  # τ_l = Jᵀ w_l
+    return J[:, None, :rows, :] * tau[:, :, None, :]
+
+
+def _why_not(robot, J, wrench, rows, frame, stacked) -> dict[str, str]:
+    """Joints the stacked plan matrix cannot identify, with the reason (from all candidates:
+    no load acts on the joint, its motion does not reach the measured components, or only a
+    combination with other joints is determined)."""
+    from .solve import solve_weighted
+
+    fit = solve_weighted(stacked[None], np.zeros((1, stacked.shape[0])),
+                         np.ones((1, stacked.shape[0])))
+    size = np.linalg.norm(J, axis=1) * np.linalg.norm(wrench, axis=1).max()  # (K, nv)
+    loaded = np.any(np.abs(np.einsum("lr,krn->kln", wrench, J)).max(axis=1) > _ZERO * size,
+                    axis=0)
+    moved = np.any(np.linalg.norm(J[:, :rows], axis=1) > _ZERO * np.linalg.norm(J, axis=1),
+                   axis=0)
+    measured = "translation" if rows == 3 else "translation and rotation"
+    has_moments = bool(np.any(wrench[:, 3:]))
+    names = robot.joint_names
+    out: dict[str, str] = {}
+    for i in fit.zero_columns:
+        parts = []
+        if not loaded[i]:
+            parts.append("no candidate load acts on it (Jᵢᵀw = 0: "
+                         + ("every load passes through its axis" if has_moments else
+                            "the forces pass through its axis; apply moments too") + ")")
+        if not moved[i]:
+            hint = ("; measure rotations too: components='full', --components full"
+                    if rows == 3 else "")
+            parts.append(f"its motion does not move the measured {measured} of {frame!r} (its "
+                         f"axis passes through that point{hint})")
+        out[names[i]] = "; ".join(parts) or "the chosen experiments do not excite it"
+    for group in fit.dependent_groups:
+        for i in group:
+            others = ", ".join(names[j] for j in group if j != i) or "the others"
+            out[names[i]] = (f"only a combination with {others} is determined by these "
+                             "candidates (try more candidates or other loads)")
+    return {n: out[n] for n in names if n in out}
 
 
 def _logdet(M: np.ndarray) -> np.ndarray:
@@ -241,7 +347,7 @@ def _exchange(info, chosen: list[int], score) -> list[int]:
 
 
 def plan_experiment(
-    robot: Robot, *, candidates=200, choose: int = 12, loads=1000.0, criterion: str = "D",
+    robot: Robot, *, candidates=200, choose: int = 12, loads=None, criterion: str = "D",
     seed: int | None = 0, frame: str | None = None, components: str = "translation",
 ) -> ExperimentPlan:
     r"""Choose configurations and loads that make the joint stiffness identification well posed.
@@ -255,9 +361,11 @@ def plan_experiment(
         configurations themselves [rad or m].
     choose : int
         Number of measurements ``M`` (distinct configuration–load pairs) to choose.
-    loads : float or array-like (L, 6)
-        A force magnitude [N] (the six loads ``±F`` along world x, y, z, :func:`axis_loads`), or
-        the candidate wrenches [N, N·m] at ``frame`` in world axes.
+    loads : None, float or array-like (L, 6)
+        None (default): :func:`probe_loads` — forces along and moments about world x, y, z,
+        scaled to the robot's mass and size; a force magnitude [N] (the six loads ``±F`` along
+        world x, y, z, :func:`axis_loads`); or the candidate wrenches [N, N·m] at ``frame`` in
+        world axes.
     criterion : {"D", "condition"}
         See :mod:`.design`.
     seed : int or None
@@ -277,7 +385,8 @@ def plan_experiment(
     Returns
     -------
     ExperimentPlan
-        The chosen experiments (grouped by configuration), the achieved criterion, and
+        The chosen experiments (grouped by configuration), the achieved criterion, the joints
+        it cannot identify (with a :class:`PlanWarning`), and
         :meth:`ExperimentPlan.csv_template` to fill in.
     """
     if criterion not in CRITERIA:
@@ -287,7 +396,7 @@ def plan_experiment(
     frame = robot.result_frame(frame)
     rng = np.random.default_rng(seed)
     q = _candidates(robot, candidates, rng)
-    w = _loads(loads)
+    w = _loads(robot, loads)
     if isinstance(choose, bool) or not isinstance(choose, (int, np.integer)) or choose < 1:
         raise InputError(f"choose must be a positive count, got {choose!r}")
     n_cand = len(q) * len(w)
@@ -297,7 +406,8 @@ def plan_experiment(
     if choose * rows < robot.nv:
         raise InputError(f"choose = {choose} measurements × {rows} components cannot determine "
                          f"{robot.nv} joint compliances; choose at least {-(-robot.nv // rows)}")
-    A = _blocks(robot, q, w, frame, rows).reshape(n_cand, rows, robot.nv)
+    J = _jacobians(robot, q, frame)
+    A = _blocks(J, w, rows).reshape(n_cand, rows, robot.nv)
     scale = np.sqrt(np.mean(np.sum(A**2, axis=1), axis=0))
     scale = np.where(scale > 0, scale, 1.0)
     As = A / scale
@@ -313,7 +423,13 @@ def plan_experiment(
     sv = scaled_singular_values(stacked)
     rank = int(np.sum(sv > RANK_RTOL * sv[0])) if sv.size else 0
     cond = float(sv[0] / sv[-1]) if rank == robot.nv else math.inf
+    why = _why_not(robot, J, w, rows, frame, stacked) if rank < robot.nv else {}
+    if why:
+        warnings.warn(
+            f"the plan determines only {rank} of {robot.nv} joint compliances of {robot.name!r}: "
+            + "; ".join(f"{n}: {r}" for n, r in why.items()), PlanWarning, stacklevel=2)
     return ExperimentPlan(
         robot.name, frame, robot.joint_names, q[k_idx], w[l_idx], criterion,
         float(_logdet(info[chosen].sum(axis=0))), cond, rank, k_idx, l_idx, components, seed,
+        why,
     )

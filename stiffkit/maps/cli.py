@@ -11,16 +11,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from .._cli_args import number_list
 from ..errors import InputError
 
 __all__ = ["add_map_parsers", "map_command", "map_plot_command"]
-
-
-def _floats(text: str, what: str) -> list[float]:
-    try:
-        return [float(v) for v in text.replace(" ", "").split(",") if v != ""]
-    except ValueError:
-        raise InputError(f"{what}: expected comma-separated numbers, got {text!r}") from None
 
 
 def _ints(text: str, what: str) -> list[int]:
@@ -54,8 +48,7 @@ def add_map_parsers(subparsers) -> None:
     s.add_argument("--payload", metavar="KG", type=float,
                    help="payload mass [kg] at the frame (weight along -z of the world)")
     s.add_argument("--wrench", metavar="FX,FY,FZ,MX,MY,MZ",
-                   help="external wrench [N, N·m] at the frame, world axes (write "
-                   "--wrench=-10,0,0,0,0,0 when it starts with a minus)")
+                   help="external wrench [N, N·m] at the frame, world axes")
     s.add_argument("--workers", type=int, default=1, metavar="K",
                    help="local worker processes (or Dask workers with --scheduler local)")
     s.add_argument("--scheduler", metavar="ADDRESS|local",
@@ -92,7 +85,7 @@ def map_command(args) -> int:
         sampler = UniformSampler(args.samples, seed=args.seed)
     else:
         sampler = SobolSampler(args.samples, seed=args.seed)
-    wrench = None if args.wrench is None else _floats(args.wrench, "--wrench")
+    wrench = None if args.wrench is None else number_list(args.wrench, "--wrench")
     try:
         ds = stiffness_map(
             robot, sampler, frame=args.frame, method=args.method, wrench=wrench,

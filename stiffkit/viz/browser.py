@@ -23,7 +23,8 @@ from pathlib import Path
 
 from ..errors import MissingExtra, StiffkitError
 
-__all__ = ["Browser", "BrowserError", "find_chromium", "screenshot", "CHROMIUM_FLAGS"]
+__all__ = ["Browser", "BrowserError", "find_chromium", "screenshot", "check_screenshot_support",
+           "CHROMIUM_FLAGS"]
 
 #: Flags for a quiet, sandbox-free, software-WebGL headless Chromium.
 CHROMIUM_FLAGS = (
@@ -36,6 +37,23 @@ CHROMIUM_FLAGS = (
 
 class BrowserError(StiffkitError):
     """Chromium could not be started or did not answer."""
+
+
+def _websocket():
+    try:
+        import websocket
+    except ImportError:
+        raise MissingExtra("driving Chromium needs websocket-client: "
+                           "pip install stiffkit[viz]") from None
+    return websocket
+
+
+def check_screenshot_support(executable: str | None = None) -> None:
+    """Raise now (before any work) if :func:`screenshot` cannot run: websocket-client
+    missing (:class:`MissingExtra`) or no Chromium (:class:`BrowserError`)."""
+    _websocket()
+    if (executable or find_chromium()) is None:
+        raise BrowserError("Debian chromium is not installed: run .ci/setup-browser.sh")
 
 
 def find_chromium() -> str | None:
@@ -81,11 +99,7 @@ class Browser:
 
     def __init__(self, *, width: int = 1000, height: int = 700, executable: str | None = None,
                  timeout: float = 30.0):
-        try:
-            import websocket
-        except ImportError:
-            raise MissingExtra("driving Chromium needs websocket-client: "
-                               "pip install stiffkit[test]") from None
+        websocket = _websocket()
         exe = executable or find_chromium()
         if exe is None:
             raise BrowserError("Debian chromium is not installed: run .ci/setup-browser.sh")

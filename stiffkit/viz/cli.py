@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .._cli_args import check_output, number_list
+from .._cli_joints import add_configuration_options, limit_warnings_hidden, read_configuration
 from ..errors import InputError, MissingExtra
 
 __all__ = ["add_view_parser", "run_view", "load_map"]
@@ -29,8 +31,7 @@ def add_view_parser(subparsers) -> None:
     s.add_argument("robot", metavar="ROBOT")
     s.add_argument("--spec", metavar="FILE", help="stiffness spec (TOML)")
     s.add_argument("--frame", metavar="NAME", help="result frame (default: the spec's tip)")
-    s.add_argument("--q", metavar="V,V,...", help="configuration [rad or m]")
-    s.add_argument("--q-deg", metavar="V,V,...", help="configuration [deg] (revolute joints)")
+    add_configuration_options(s)
     s.add_argument("--method", default="joints", choices=("joints", "vjm"))
     s.add_argument("--wrench", metavar="FX,FY,FZ,MX,MY,MZ",
                    help="external wrench [N, N·m] at the frame, world axes: draws the ghost "
@@ -51,6 +52,12 @@ def add_view_parser(subparsers) -> None:
                    help="write a PNG of the scene (headless Chromium)")
     s.add_argument("--open", action="store_true",
                    help="open the HTML file (or the live viewer) in the web browser")
+    s.add_argument("--package-dir", action="append", metavar="DIR", dest="package_dirs",
+                   help="a folder searched for package:// meshes, whose files may be drawn "
+                   "(repeatable)")
+    s.add_argument("--allow-outside-meshes", action="store_true",
+                   help="also draw mesh files outside the URDF's folder and package folders "
+                   "(skipped by default: a shared page must not carry other local files)")
     s.set_defaults(func=run_view)
 
 
@@ -91,13 +98,6 @@ class _NpzMap(dict):
                           for k, v in data.items() if not k.endswith("__units")})
 
 
-def _floats(text: str, what: str) -> list[float]:
-    try:
-        return [float(v) for v in text.replace(" ", "").split(",") if v != ""]
-    except ValueError:
-        raise InputError(f"{what}: expected comma-separated numbers, got {text!r}") from None
-
-
 def run_view(args) -> int:
     """The ``stiffkit view`` handler."""
     from ..robot import load_robot
@@ -106,15 +106,20 @@ def run_view(args) -> int:
     _require_meshcat()
     from .meshcat_backend import Viewer
 
-    if (args.q is None) == (args.q_deg is None):
-        raise InputError("give the configuration with exactly one of --q (rad) or --q-deg (deg)")
-    q = np.array(_floats(args.q, "--q") if args.q is not None
-                 else np.radians(_floats(args.q_deg, "--q-deg")))
-    robot = load_robot(args.robot, spec=args.spec)
-    wrench = _floats(args.wrench, "--wrench") if args.wrench else None
+    for out in (args.html, args.screenshot):
+        check_output(out, overwrite=True)
+    if args.screenshot:  # before the scene is built
+        from .browser import check_screenshot_support
+
+        check_screenshot_support()
+    robot = load_robot(args.robot, spec=args.spec, package_dirs=args.package_dirs)
+    q, hinted = read_configuration(robot, q=args.q, q_deg=args.q_deg)
+    wrench = number_list(args.wrench, "--wrench") if args.wrench else None
     data = load_map(args.map) if args.map else None
     offline = bool(args.html or args.screenshot)
-    with Viewer(robot, server=not offline) as viewer:
+    with Viewer(robot, server=not offline,
+                allow_outside_meshes=args.allow_outside_meshes) as viewer, \
+            limit_warnings_hidden(hinted):
         ov = viewer.show(q, wrench=wrench, method=args.method, frame=args.frame,
                          ellipsoid=None if args.ellipsoid == "none" else args.ellipsoid,
                          rotational=args.rotational, scale=args.scale,

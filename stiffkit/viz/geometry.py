@@ -2,8 +2,11 @@
 
 :func:`visual_model` builds a ``pinocchio.GeometryModel`` (no viewer needed) from the URDF text:
 every mesh URI is resolved with the robot's ``package_dirs`` (``package://``, ``file://`` and
-paths relative to the URDF); visuals whose mesh cannot be found are dropped (with the warning of
-:func:`stiffkit.robot.warn_missing_meshes`) and replaced by **beam shapes**: for every link with
+paths relative to the URDF) and used only inside the robot's folders
+(:mod:`stiffkit.viz.mesh_files`); visuals whose mesh cannot be found are dropped (with the
+warning of :func:`stiffkit.robot.warn_missing_meshes`), those outside the robot's folders too
+(with an :class:`~stiffkit.viz.mesh_files.OutsideMeshWarning`), and replaced by **beam
+shapes**: for every link with
 a section in the stiffness spec, one cylinder (circle, tube) or box (rectangle, box) per
 centre-line segment, of the section's outer size. Links that are left without any shape get a
 thin cylinder along their default beam axis so the arm stays visible. MJCF models are drawn with
@@ -20,33 +23,49 @@ import pinocchio as pin
 from ..core.beams import beam_frame_rotation
 from ..errors import SpecError, UrdfError
 from ..links import centre_line, default_beam_end, section_y_axis
-from ..robot import resolve_mesh, warn_missing_meshes
+from ..robot import warn_missing_meshes
 from ..sources import parse_xml
+from .mesh_files import locate_mesh, mesh_roots, warn_outside
 
 __all__ = ["visual_model", "beam_geometry", "BEAM_PREFIX"]
 
 #: Name prefix of the beam shapes added by stiffkit.
 BEAM_PREFIX = "beam:"
+#: Colour (RGBA) of meshes whose URDF visual gives no material: meshes are drawn from their
+#: triangles only (never their files' own materials), and Pinocchio's default (0.9 grey) all but
+#: vanishes against the light background.
+MESH_RGBA = "0.50 0.54 0.60 1"
 
 
-def _resolved_xml(robot) -> tuple[str, set[str]]:
-    """URDF text with absolute mesh paths and without visuals whose mesh is missing."""
+def _resolved_xml(robot, allow_outside: bool = False) -> tuple[str, set[str], list]:
+    """URDF text with absolute mesh paths and without visuals whose mesh is missing (or,
+    unless ``allow_outside``, outside the mesh roots); the links whose visual was dropped for
+    a missing mesh, and the mesh files skipped as outside."""
     root = parse_xml(robot.source.xml)  # a fresh tree (edited below); namespaced names allowed
+    roots = mesh_roots(robot.source)
     dropped: set[str] = set()
+    outside: dict[str, object] = {}
     for link in root.findall("link"):
         for tag in ("visual", "collision"):
             for vis in list(link.findall(tag)):
                 mesh = vis.find("geometry/mesh")
                 if mesh is None or not mesh.get("filename"):
                     continue
-                path = resolve_mesh(mesh.get("filename"), robot.source)
-                if path is None:
+                found = locate_mesh(mesh.get("filename"), robot.source, roots)
+                if found.outside is not None and not allow_outside:
+                    link.remove(vis)
+                    if tag == "visual":
+                        outside.setdefault(found.uri, found)
+                elif found.path is None:
                     link.remove(vis)
                     if tag == "visual":
                         dropped.add(link.get("name", ""))
                 else:
-                    mesh.set("filename", str(path))
-    return ET.tostring(root, encoding="unicode"), dropped
+                    mesh.set("filename", str(found.path))
+                    if tag == "visual" and vis.find("material") is None:
+                        ET.SubElement(ET.SubElement(vis, "material", name="stiffkit_mesh"),
+                                      "color", rgba=MESH_RGBA)
+    return ET.tostring(root, encoding="unicode"), dropped, list(outside.values())
 
 
 def _segment_object(name: str, joint_id: int, a: np.ndarray, b: np.ndarray, section,
@@ -97,22 +116,27 @@ def beam_geometry(robot, link: str, *, radius: float | None = None) -> list:
     return out
 
 
-def visual_model(robot, *, beams: str | bool = "auto") -> pin.GeometryModel:
+def visual_model(robot, *, beams: str | bool = "auto",
+                 allow_outside_meshes: bool = False) -> pin.GeometryModel:
     """Visual ``pinocchio.GeometryModel`` of ``robot`` (see the module docstring).
 
     Parameters
     ----------
     robot : Robot
     beams : "auto", True or False
-        ``"auto"``: beam shapes for links left without any visual (missing meshes, or none in
-        the URDF); ``True``: beam shapes for every link with a section too; ``False``: never.
+        ``"auto"``: beam shapes for links left without any visual (missing meshes, meshes
+        outside the robot's folders, or none in the URDF); ``True``: beam shapes for every link
+        with a section too; ``False``: never.
+    allow_outside_meshes : bool
+        Also read mesh files outside the robot's folders (:mod:`stiffkit.viz.mesh_files`).
     """
     if robot.source.format == "mjcf":  # MJCF models are drawn with simple shapes only
         geom = pin.GeometryModel()
     else:
-        xml, dropped = _resolved_xml(robot)
+        xml, dropped, outside = _resolved_xml(robot, allow_outside_meshes)
         if dropped:
             warn_missing_meshes(robot)
+        warn_outside(robot, outside)
         try:
             geom = pin.buildGeomFromUrdfString(robot.model, xml, pin.GeometryType.VISUAL)
         except (RuntimeError, ValueError) as exc:

@@ -14,7 +14,9 @@ Scene layout (meshcat paths, all under ``/meshcat/stiffkit``)::
                                       an HTML overlay instead)
 
 Everything is in the robot's world (base) frame [m]. The viewer always keeps a local copy of
-the scene, so :meth:`Viewer.static_html` works with or without a live server.
+the scene, so :meth:`Viewer.static_html` works with or without a live server. Meshes are read
+only from the robot's own folders (:mod:`stiffkit.viz.mesh_files`) and sent as triangles
+re-encoded from Pinocchio's parsed geometry, never as the files' bytes.
 """
 
 from __future__ import annotations
@@ -81,6 +83,17 @@ def _is_shape(obj) -> bool:
     return isinstance(obj.geometry, coal.ShapeBase)
 
 
+def _geometry(pviz, obj):
+    """meshcat geometry of a ``GeometryObject`` and whether its transform must carry
+    ``meshScale``: shapes as meshcat primitives; meshes as the triangles Pinocchio parsed
+    (their vertices carry ``meshScale``), so no byte of the mesh file reaches the scene."""
+    from pinocchio.visualize.meshcat_visualizer import loadMesh
+
+    if _is_shape(obj):
+        return pviz.loadPrimitive(obj), True
+    return loadMesh(obj.geometry), False
+
+
 def _decompose(T: np.ndarray):
     """Position, quaternion (x, y, z, w) and scale of ``T = [R diag(s), p]``."""
     M = np.asarray(T, dtype=float)
@@ -112,6 +125,10 @@ class Viewer:
         Seconds to wait for each server reply before :class:`ViewerUnavailable` is raised.
     beams : "auto", True or False
         Beam shapes for links without meshes (see :func:`stiffkit.viz.geometry.visual_model`).
+    allow_outside_meshes : bool
+        Also draw mesh files outside the URDF's folder and package directories (by default
+        they are skipped with a warning naming them: a saved page must not carry other local
+        files; see :mod:`stiffkit.viz.mesh_files`).
     open : bool
         Open the live viewer in the default web browser.
 
@@ -125,7 +142,8 @@ class Viewer:
     """
 
     def __init__(self, robot, *, server: bool | str = True, timeout: float = 5.0,
-                 beams: str | bool = "auto", open: bool = False):
+                 beams: str | bool = "auto", allow_outside_meshes: bool = False,
+                 open: bool = False):
         import meshcat
         from pinocchio.visualize import MeshcatVisualizer
 
@@ -144,10 +162,12 @@ class Viewer:
         self._finalizer = weakref.finalize(self, self.window.close)
         self.robot = robot
         self.vis = meshcat.Visualizer(window=self.window)
-        self.visual_model = visual_model(robot, beams=beams)
+        self.visual_model = visual_model(robot, beams=beams,
+                                         allow_outside_meshes=allow_outside_meshes)
         self._pviz = MeshcatVisualizer(robot.model, None, self.visual_model)
         self._pviz.initViewer(viewer=self.vis)
-        self._pviz.loadViewerModel(rootNodeName=f"{ROOT}/robot")
+        self._scaled: dict[str, bool] = {}  # geometry name → transform carries meshScale
+        self._load_robot()
         self._ghost = None
         self._overlays = None
         self._cloud = None
@@ -171,12 +191,30 @@ class Viewer:
         """The meshcat node ``stiffkit/<path>``."""
         return self.vis[f"{ROOT}/{path}"]
 
+    def _load_robot(self) -> None:
+        """Send the robot's visuals once (re-encoded geometry, :func:`_geometry`)."""
+        import meshcat.geometry as mg
+
+        for obj in self.visual_model.geometryObjects:
+            geom, scaled = _geometry(self._pviz, obj)
+            if geom is None:
+                continue
+            node = self.vis[f"{ROOT}/robot/visuals/{obj.name}"]
+            if isinstance(geom, mg.Object):
+                node.set_object(geom)
+            else:
+                node.set_object(geom, _material(obj.meshColor))
+            self._scaled[obj.name] = scaled
+
     def _robot_transforms(self, root: str, gmodel, placements) -> dict[str, np.ndarray]:
         out = {}
         for obj in gmodel.geometryObjects:
-            M = placements[obj.parentJoint] * obj.placement
-            S = np.diag(np.concatenate([np.asarray(obj.meshScale).reshape(3), [1.0]]))
-            out[f"{ROOT}/{root}/visuals/{obj.name}"] = np.array(M.homogeneous) @ S
+            if obj.name not in self._scaled:
+                continue
+            T = np.array((placements[obj.parentJoint] * obj.placement).homogeneous)
+            if self._scaled[obj.name]:
+                T = T @ np.diag(np.concatenate([np.asarray(obj.meshScale).reshape(3), [1.0]]))
+            out[f"{ROOT}/{root}/visuals/{obj.name}"] = T
         return out
 
     def _joint_placements(self, q) -> list:
@@ -286,8 +324,10 @@ class Viewer:
             self.node("ghost").set_property("visible", False)
         for label in overlays.labels:
             self.draw_label(label)
-        q_deg = ", ".join(f"{v:.4g}" for v in np.degrees(overlays.q))
-        self._title = (f"{self.robot.name}  q = [{q_deg}] deg, method {overlays.result.method}, "
+        from .._cli_joints import format_configuration
+
+        q_text = format_configuration(self.robot, overlays.q, degrees_only=True)
+        self._title = (f"{self.robot.name}  q = {q_text}, method {overlays.result.method}, "
                        f"frame {overlays.frame}")
         self._update_legend()
         if not self._camera_set:
@@ -341,18 +381,12 @@ class Viewer:
         return out
 
     def _load_ghost(self, g) -> None:
-        """Load the ghost's geometry once: meshes as triangle meshes (so one translucent
-        material applies; Collada files keep their own materials), shapes as shapes."""
-        from pinocchio.visualize.meshcat_visualizer import loadMesh
-
+        """Load the ghost's geometry once (as the robot's, in one translucent material)."""
         mat = _material(g.color, depthWrite=False)
         self._ghost = []
         for obj in self._ghost_objects(g.bent_links):
             path = f"{ROOT}/ghost/visuals/{obj.name}"
-            if _is_shape(obj):
-                geom, scaled = self._pviz.loadPrimitive(obj), True
-            else:
-                geom, scaled = loadMesh(obj.geometry), False  # vertices carry meshScale
+            geom, scaled = _geometry(self._pviz, obj)
             if geom is None:
                 continue
             self.vis[path].set_object(geom, mat)
