@@ -98,9 +98,9 @@ def test_dev_null_is_named_for_what_it_is(capsys, tmp_path):
     """/dev/null given as the robot is a character device, not "a directory"; as an output it
     holds no file to lose, so it needs no --overwrite; a folder as an output is refused."""
     code, _, err = run(capsys, "info", "/dev/null")
-    assert code == 2 and "'/dev/null' is a character device, not a URDF file" in err
+    assert code == 2 and "'/dev/null' is a character device, not a regular file" in err
     code, _, err = run(capsys, "info", str(tmp_path))
-    assert code == 2 and "is a directory, not a URDF file" in err
+    assert code == 2 and "is a directory, not a regular file" in err
     code, _, err = run(capsys, "spec", "planar_2r", "-o", "/dev/null")
     assert code == 0 and "wrote /dev/null" in err
     code, _, err = run(capsys, "spec", "planar_2r", "-o", str(tmp_path))
