@@ -47,8 +47,11 @@ def number_list(text: str, what: str) -> list[float]:
     """``"0,-1.2,1.5e-3"`` as floats; :class:`InputError` naming ``what`` for anything else.
 
     Spaces around the entries are ignored; every entry must be a finite decimal number
-    (digits, one ``.``, an optional exponent).
+    (digits, one ``.``, an optional exponent). An empty text is an empty list (a robot
+    without movable joints).
     """
+    if not str(text).strip():
+        return []
     tokens = [t.strip() for t in str(text).split(",")]
     for i, token in enumerate(tokens):
         if token == "":

@@ -81,6 +81,7 @@ def test_number_lists_are_read_strictly(text, match):
 
 def test_number_lists_accept_decimal_forms():
     assert number_list(" 1, -2.5 ,+.5, 3e-2, 4.", "--q") == [1.0, -2.5, 0.5, 0.03, 4.0]
+    assert number_list(" ", "--q") == []  # a robot without movable joints
 
 
 def test_underscores_refused_on_the_command_line(capsys):
