@@ -342,3 +342,22 @@ def test_no_thread_left_serving(planar):
     assert _listening(port) == {"0100007F"}
     ex.close()
     assert _listening(port) == set()
+
+
+def test_q_text_round_trips_through_q_deg():
+    """``copy q`` text read back by the CLI's ``--q-deg`` reader gives the same coordinates
+    (prismatic joints stay in metres: the reader converts revolute/continuous joints only)."""
+    from stiffkit._cli_joints import read_configuration
+
+    xml = """<robot name="rp"><link name="a"/><link name="b"/><link name="c"/>
+    <joint name="r" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+      <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <joint name="p" type="prismatic"><parent link="b"/><child link="c"/>
+      <origin xyz="0.5 0 0"/><axis xyz="1 0 0"/>
+      <limit lower="-0.2" upper="0.2" effort="1" velocity="1"/></joint></robot>"""
+    robot = stiffkit.load_robot(xml)
+    coords = np.array([0.7, 0.123])
+    text = q_text(robot, coords)
+    assert text.startswith("--q-deg=")
+    back, _ = read_configuration(robot, q=None, q_deg=text.split("=", 1)[1])
+    np.testing.assert_allclose(back, coords, rtol=1e-6, atol=1e-9)

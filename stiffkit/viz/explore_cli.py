@@ -10,10 +10,9 @@ from __future__ import annotations
 import sys
 import time
 
-import numpy as np
-
+from .._cli_args import number_list
+from .._cli_joints import read_configuration
 from ..errors import InputError
-from .cli import _floats
 
 __all__ = ["add_explore_parser", "run_explore"]
 
@@ -63,12 +62,10 @@ def run_explore(args) -> int:
                          "--q-deg (deg)")
     robot = load_robot(args.robot, spec=args.spec)
     q = None
-    if args.q is not None:
-        q = np.array(_floats(args.q, "--q"))
-    elif args.q_deg is not None:
-        q = np.radians(_floats(args.q_deg, "--q-deg"))
+    if args.q is not None or args.q_deg is not None:
+        q, _ = read_configuration(robot, q=args.q, q_deg=args.q_deg)  # prismatic stays in m
     method = args.method or available_methods(robot)[0]
-    wrench = _floats(args.wrench, "--wrench") if args.wrench else None
+    wrench = number_list(args.wrench, "--wrench") if args.wrench else None
     ex = Explorer(robot, q=q, method=method, frame=args.frame, wrench=wrench,
                   payload=args.payload, gravity=args.gravity, port=args.port, spec=args.spec)
     try:

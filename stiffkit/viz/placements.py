@@ -40,15 +40,20 @@ def joint_placements(robot, q) -> list:
     return [pin.SE3(m) for m in data.oMi]
 
 
-def geometry_transforms(objects, placements) -> dict[str, np.ndarray]:
+def geometry_transforms(objects, placements, *, scaled=None) -> dict[str, np.ndarray]:
     """``{name: [R diag(meshScale), p]}`` (4x4, world) of geometry ``objects`` at joint frames
-    ``placements`` (SE3 or 4x4 arrays, one per joint)."""
+    ``placements`` (SE3 or 4x4 arrays, one per joint).
+
+    ``scaled`` (name → bool), when given, says which transforms carry ``meshScale``: False for
+    meshes sent as triangles whose vertices carry it already (the meshcat backend)."""
     out = {}
     for obj in objects:
         P = placements[obj.parentJoint]
         P = np.asarray(P.homogeneous if hasattr(P, "homogeneous") else P)
-        S = np.diag(np.concatenate([np.asarray(obj.meshScale).reshape(3), [1.0]]))
-        out[obj.name] = P @ np.array(obj.placement.homogeneous) @ S
+        T = P @ np.array(obj.placement.homogeneous)
+        if scaled is None or scaled[obj.name]:
+            T = T @ np.diag(np.concatenate([np.asarray(obj.meshScale).reshape(3), [1.0]]))
+        out[obj.name] = T
     return out
 
 

@@ -62,12 +62,13 @@ def joint_value(joint, value_si: float) -> float:
 
 
 def q_text(robot, coords) -> str:
-    """Command-line text of joint coordinates ``coords`` (nv) [rad or m]: ``--q-deg=...``
-    when every joint turns, else ``--q=...`` in rad and m (``--q-deg`` converts every value)."""
+    """Command-line text of joint coordinates ``coords`` (nv) [rad or m]: ``--q-deg=...`` with
+    revolute and continuous joints in degrees and prismatic joints in metres (as ``--q-deg``
+    reads them)."""
     c = np.asarray(coords, dtype=float).reshape(-1)
-    if all(j.kind != "prismatic" for j in robot.joints):
-        return "--q-deg=" + ",".join(f"{v:.6g}" for v in np.degrees(c))
-    return "--q=" + ",".join(f"{v:.9g}" for v in c)
+    values = [f"{v:.9g}" if j.kind == "prismatic" else f"{math.degrees(v):.9g}"
+              for j, v in zip(robot.joints, c, strict=True)]
+    return "--q-deg=" + ",".join(values)
 
 
 @dataclass(frozen=True)

@@ -298,13 +298,14 @@ class ViserViewer:
     """
 
     def __init__(self, robot, *, server=None, port: int = 0, beams: str | bool = "auto",
-                 legend: bool = True):
+                 legend: bool = True, allow_outside_meshes: bool = False):
         require_viser()
         self.robot = robot
         self.server = start_server(port) if server is None else server
         self._finalizer = weakref.finalize(self, stop_server, self.server) if server is None \
             else None
-        self.visual_model = visual_model(robot, beams=beams)
+        self.visual_model = visual_model(robot, beams=beams,
+                                         allow_outside_meshes=allow_outside_meshes)
         self._nodes: dict[str, tuple] = {}  # path -> (key, handle)
         self._sent: dict[tuple, np.ndarray] = {}  # (path, property) -> value last sent
         self._touched: set[str] = set()
