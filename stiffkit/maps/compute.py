@@ -45,7 +45,8 @@ from ..links import compliant_elements
 from ..methods.joints import joint_compliances
 from ..robot import Robot
 
-__all__ = ["MapKernel", "compute_block", "bare_jacobian_loop", "METHODS"]
+__all__ = ["MapKernel", "compute_block", "bare_jacobian_loop", "FrameKinematics", "FrameBatch",
+           "METHODS"]
 
 #: Methods a map can use.
 METHODS = ("joints", "vjm")
@@ -324,6 +325,58 @@ def compute_block(robot: Robot, q: np.ndarray, kernel: MapKernel) -> dict[str, n
     if kernel.wrench is not None:
         out["deflection"] = C @ kernel.wrench
     return out
+
+
+class FrameBatch(NamedTuple):
+    """Kinematics of one frame at ``n`` configurations (:class:`FrameKinematics`).
+
+    ``jacobian`` (n, 6, nv) at the frame origin with world axes (``LOCAL_WORLD_ALIGNED``),
+    ``position`` (n, 3) [m] and ``rotation`` (n, 3, 3) of the frame in the world (base) frame,
+    and the world rotations (k, 3, 3, n) and origins (k, 3, n) [m] of the requested joints,
+    component-major (samples last).
+    """
+
+    jacobian: np.ndarray
+    position: np.ndarray
+    rotation: np.ndarray
+    joint_rotations: np.ndarray
+    joint_origins: np.ndarray
+
+
+class FrameKinematics:
+    """Batched forward kinematics of one frame: the map kernel's Pinocchio loop as a function.
+
+    ``FrameKinematics(robot, frame, joint_ids)(q)`` runs :func:`_gather` (Pinocchio's
+    ``computeJointJacobians`` per sample, the frame placement and Jacobian on the stack, equal
+    to a single :class:`~stiffkit.state.KinematicState` bit for bit) on the configurations
+    ``q`` (n, nq) and returns a :class:`FrameBatch`; the frame's rotation is
+    ``R_joint · R_placement`` on the stack. Used by :mod:`stiffkit.task` (inverse kinematics,
+    free-angle scans).
+    """
+
+    def __init__(self, robot: Robot, frame: str, joint_ids=()):
+        self.robot = robot
+        self.fid = robot.frame_id(frame)
+        fr = robot.model.frames[self.fid]
+        self.joint_ids = tuple(int(j) for j in joint_ids)
+        self._parent = int(fr.parentJoint)
+        ids = tuple(sorted(set(self.joint_ids) | {self._parent}))
+        self._slots = [ids.index(j) for j in self.joint_ids]
+        self._parent_slot = ids.index(self._parent)
+        self._plan = _plan(robot, self.fid, ids)
+        self._R_placement = np.array(fr.placement.rotation)
+
+    def __call__(self, q) -> FrameBatch:
+        q = np.ascontiguousarray(q, dtype=float).reshape(-1, self.robot.nq)
+        n = len(q)
+        k = len(self._plan.joint_ids)
+        g = _Gathered.empty(n, self.robot.nv, k)
+        for a in range(0, n, _SUB_BLOCK):
+            b = min(a + _SUB_BLOCK, n)
+            _gather(self._plan, q[a:b], g.rows(a, b))
+        Rp = g.rot[self._parent_slot].transpose(2, 0, 1)  # (n, 3, 3)
+        return FrameBatch(g.J, g.pos, Rp @ self._R_placement, g.rot[self._slots],
+                          g.tra[self._slots])
 
 
 def bare_jacobian_loop(robot: Robot, q: np.ndarray, frame: str | None = None) -> None:
