@@ -69,13 +69,19 @@ class Evaluation:
     robot, frame, method : the robot, the task frame and the compliance method (``joints`` or
         ``vjm``).
     q : (n, nq) configurations.
-    axis : (3,) the task's free axis in world axes (for direction ``"axis"``), or None.
+    axis : (3,) or (n, 3) the task's free axis in world axes (for direction ``"axis"``), or
+        None.
+    wrench : (6,) or (n, 6) the process wrench [N, N·m] at the frame origin, world axes (for
+        objectives that take the task's wrench), or None.
     """
 
-    def __init__(self, robot, frame: str, method: str, q, *, axis=None, kinematics=None):
+    def __init__(self, robot, frame: str, method: str, q, *, axis=None, wrench=None,
+                 kinematics=None):
         self.robot, self.frame, self.method = robot, frame, method
         self.q = np.ascontiguousarray(np.atleast_2d(q), dtype=float)
         self.axis = None if axis is None else np.asarray(axis, dtype=float)
+        self.wrench = None if wrench is None else np.broadcast_to(
+            np.asarray(wrench, dtype=float), (len(self.q), 6))
         self._kin = kinematics
         self._maps: dict[str, dict] = {}
 
@@ -150,9 +156,10 @@ class Derivatives:
     :attr:`mass_matrix` and :attr:`d_mass_matrix`.
     """
 
-    def __init__(self, robot, frame: str, method: str, q, *, axis=None):
+    def __init__(self, robot, frame: str, method: str, q, *, axis=None, wrench=None):
         self.robot, self.frame, self.method = robot, frame, method
-        self.axis = None if axis is None else np.asarray(axis, dtype=float)
+        self.axis = None if axis is None else np.asarray(axis, dtype=float).reshape(3)
+        self.wrench = None if wrench is None else np.asarray(wrench, dtype=float).reshape(6)
         model = robot.model
         self.q = np.array(as_configuration(robot, q, warn_limits=False))
         self.data = data = model.createData()

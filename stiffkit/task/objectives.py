@@ -123,8 +123,9 @@ class Compliance(Objective):
 @dataclass(frozen=True, eq=False)
 class Deflection(Objective):
     """``‖(C w)_t‖`` [m], or ``|nᵀ (C w)_t|`` with ``direction``; ``wrench`` [N, N·m] at the
-    frame origin, world axes. ``loaded=True`` (method ``vjm``) takes the nonlinear equilibrium
-    of :func:`stiffkit.deflection` (one solve per configuration: slower)."""
+    frame origin, world axes (None: the task's process wrench, e.g. a path's per-waypoint
+    wrench). ``loaded=True`` (method ``vjm``) takes the nonlinear equilibrium of
+    :func:`stiffkit.deflection` (one solve per configuration: slower)."""
 
     wrench: object = None
     direction: object = None
@@ -135,22 +136,30 @@ class Deflection(Objective):
     unit: str = field(default="m", init=False)
 
     def __post_init__(self) -> None:
-        if self.wrench is None:
-            raise InputError("a deflection objective needs a wrench [fx, fy, fz, mx, my, mz] "
-                             "in N and N·m")
-        object.__setattr__(self, "wrench", as_wrench(self.wrench))
+        if self.wrench is not None:
+            object.__setattr__(self, "wrench", as_wrench(self.wrench))
         if self.direction is not None:
             object.__setattr__(self, "direction", unit_direction(self.direction))
         _check_sense(self.sense)
 
+    def _wrench(self, ctx) -> np.ndarray:
+        if self.wrench is not None:
+            return np.broadcast_to(self.wrench, (len(ctx.q) if ctx.q.ndim == 2 else 1, 6))
+        if ctx.wrench is None:
+            raise InputError("the deflection objective needs a wrench [fx, fy, fz, mx, my, mz] "
+                             "in N and N·m (give it to the objective or as the task's wrench)")
+        return np.atleast_2d(ctx.wrench)
+
     def _dp(self, ev) -> np.ndarray:
+        w = self._wrench(ev)
         if not self.loaded:
-            return ev.compliance(self.method)[:, :3, :] @ self.wrench
+            return np.einsum("nij,nj->ni", ev.compliance(self.method)[:, :3, :], w)
         from ..stiffness import deflection
 
         method = self.method or ev.method
-        return np.array([deflection(ev.robot, q, self.wrench, frame=ev.frame, method=method,
-                                    loaded=True).translation for q in ev.q])
+        return np.array([deflection(ev.robot, q, wi, frame=ev.frame, method=method,
+                                    loaded=True).translation for q, wi in zip(ev.q, w,
+                                                                               strict=True)])
 
     def values(self, ev):
         dp = self._dp(ev)
@@ -162,8 +171,9 @@ class Deflection(Objective):
         if self.loaded:
             return None
         C, dC = d.compliance(self.method), d.d_compliance(self.method)
-        dp = C[:3] @ self.wrench
-        ddp = dC[:, :3, :] @ self.wrench  # (nv, 3)
+        w = self._wrench(d)[0]
+        dp = C[:3] @ w
+        ddp = dC[:, :3, :] @ w  # (nv, 3)
         if self.direction is None:
             norm = float(np.linalg.norm(dp))
             return ddp @ dp / norm if norm > 0 else np.zeros(len(ddp))
@@ -260,7 +270,7 @@ class Ratio(Objective):
         ga, gb = self.a.gradient(d), self.b.gradient(d)
         if ga is None or gb is None:
             return None
-        ev = Evaluation(d.robot, d.frame, d.method, d.q[None], axis=d.axis)
+        ev = Evaluation(d.robot, d.frame, d.method, d.q[None], axis=d.axis, wrench=d.wrench)
         a, b = float(self.a.values(ev)[0]), float(self.b.values(ev)[0])
         return (ga * b - a * gb) / b**2
 
@@ -351,8 +361,8 @@ def register_objective(name: str, factory: Callable[..., Objective]) -> None:
 
 
 register_objective("compliance", lambda direction="axis", **_: Compliance(direction))
-register_objective("deflection", lambda wrench=None, direction=None, loaded=False, **_:
-                   Deflection(wrench, direction, loaded))
+register_objective("deflection", lambda direction=None, loaded=False, **_:
+                   Deflection(None, direction, loaded))
 register_objective("k_min", lambda **_: MinStiffness())
 register_objective("effective_mass", lambda direction="axis", **_: EffectiveMass(direction))
 register_objective("surge", lambda direction="axis", **_: Ratio(Compliance(direction),

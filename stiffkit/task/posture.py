@@ -194,8 +194,8 @@ def optimize_posture(robot, target, *, frame: str | None = None, free_axis="z",
                      objective="compliance", method: str = "joints", reference=None,
                      free_range=None, margin: float = 0.0, min_sigma: float = 0.0,
                      free_step: float = math.radians(2.0), starts: int = 16, seed: int = 0,
-                     near=None, refine: bool = True, gradient: str = "directional"
-                     ) -> PostureResult:
+                     near=None, refine: bool = True, gradient: str = "directional",
+                     wrench=None) -> PostureResult:
     r"""The posture of ``robot`` that reaches ``target`` best by ``objective``.
 
     Parameters
@@ -231,6 +231,9 @@ def optimize_posture(robot, target, *, frame: str | None = None, free_axis="z",
         Refine the scan's minima (False: best grid point).
     gradient : {"directional", "analytic"}
         Derivative along the branch used by the refinement (:mod:`stiffkit.task.refine`).
+    wrench : array-like (6,), optional
+        The process wrench [N, N·m] at the frame origin, world axes, for objectives that take
+        the task's wrench (``"deflection"``).
 
     Returns
     -------
@@ -251,8 +254,12 @@ def optimize_posture(robot, target, *, frame: str | None = None, free_axis="z",
     if not (isinstance(free_step, (int, float)) and 0 < free_step <= math.pi / 4):
         raise InputError(f"free_step must be an angle in (0, π/4] rad, got {free_step!r}")
     ref_theta = None if near is None else chain.coordinates(np.asarray(near, float)[None])[0]
+    if wrench is not None:
+        from ..state import as_wrench
+
+        wrench = as_wrench(wrench)
     pb = Problem(chain, tgt, obj, method, min_sigma=min_sigma, near=ref_theta,
-                 gradient=gradient)
+                 gradient=gradient, wrench=wrench)
     rng = np.random.default_rng(seed)
     sheets, best = find_sheets(chain, tgt, step=free_step, starts=starts, rng=rng)
     if sheets.count == 0:

@@ -36,8 +36,9 @@ class Problem:
     """What refinement needs: chain, target, objective, method, feasibility rule."""
 
     def __init__(self, chain, target, objective, method, *, min_sigma: float = 0.0,
-                 near=None, gradient: str = "directional"):
+                 near=None, gradient: str = "directional", wrench=None):
         self.chain, self.target, self.objective, self.method = chain, target, objective, method
+        self.wrench = None if wrench is None else np.asarray(wrench, dtype=float)
         self.min_sigma, self.near, self.gradient = float(min_sigma), near, gradient
         self.evaluations = 0
 
@@ -57,7 +58,7 @@ class Problem:
         self.evaluations += len(theta)
         q = self.chain.configurations(theta)
         ev = Evaluation(self.chain.robot, self.chain.frame, self.method, q,
-                        axis=self.target.axis_world)
+                        axis=self.target.axis_world, wrench=self.wrench)
         return self.objective.values(ev)
 
     def slopes(self, theta, jacobian) -> tuple[np.ndarray, np.ndarray]:
@@ -69,7 +70,7 @@ class Problem:
             for i, (x, ti) in enumerate(zip(theta, t, strict=True)):
                 q = self.chain.configurations(x[None])[0]
                 d = Derivatives(self.chain.robot, self.chain.frame, self.method, q,
-                                axis=self.target.axis_world)
+                                axis=self.target.axis_world, wrench=self.wrench)
                 grad = self.objective.gradient(d)
                 if grad is None:
                     return self._directional(theta, t)
