@@ -12,6 +12,7 @@ and get Cartesian stiffness matrices and compliant displacements::
 Units are SI; 6-vectors are [linear; angular]; results say their frame and reference frame.
 """
 
+from . import task  # task space: IK, postures, paths, task maps (on the modules below)
 from .errors import (
     FrameNotFound,
     FrameNotMoved,
@@ -98,4 +99,5 @@ __all__ = [
     "read_measurements",
     "plan_experiment",
     "ExperimentPlan",
+    "task",
 ]

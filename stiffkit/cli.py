@@ -317,6 +317,7 @@ def _parser() -> argparse.ArgumentParser:
     from .design.cli import add_optimize_parser
     from .identification.cli import add_identify_parsers
     from .maps.cli import add_map_parsers  # light: imports no xarray/dask/matplotlib
+    from .task.cli import add_task_parsers
     from .viz.cli import add_view_parser
     from .viz.explore_cli import add_explore_parser
 
@@ -325,6 +326,7 @@ def _parser() -> argparse.ArgumentParser:
     add_explore_parser(sub)
     add_optimize_parser(sub)
     add_map_parsers(sub)
+    add_task_parsers(sub)
     return p
 
 

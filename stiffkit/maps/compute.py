@@ -305,6 +305,9 @@ def compute_block(robot: Robot, q: np.ndarray, kernel: MapKernel) -> dict[str, n
     """
     fid = robot.frame_id(kernel.frame)
     q = np.ascontiguousarray(q, dtype=float)
+    missing = ~np.all(np.isfinite(q), axis=1) if q.size else np.zeros(len(q), dtype=bool)
+    if np.any(missing):
+        return _with_missing(robot, q, missing, kernel)
     n = len(q)
     c = joint_compliances(robot)
     elements = compliant_elements(robot, kernel.frame) if kernel.method == "vjm" else ()
@@ -377,6 +380,24 @@ class FrameKinematics:
         Rp = g.rot[self._parent_slot].transpose(2, 0, 1)  # (n, 3, 3)
         return FrameBatch(g.J, g.pos, Rp @ self._R_placement, g.rot[self._slots],
                           g.tra[self._slots])
+
+
+def _with_missing(robot: Robot, q: np.ndarray, missing: np.ndarray, kernel: MapKernel) -> dict:
+    """:func:`compute_block` where rows of ``q`` that are not finite (samples with no
+    configuration, e.g. unreachable cells of a task-space map) give NaN in every array."""
+    import pinocchio as pin
+
+    keep = ~missing
+    rows = q[keep] if np.any(keep) else np.array(pin.neutral(robot.model))[None]
+    part = compute_block(robot, rows, kernel)
+    out = {}
+    for name, v in part.items():
+        full = np.full((len(q),) + v.shape[1:], np.nan)
+        if np.any(keep):
+            full[keep] = v
+        out[name] = full
+    out["q"] = q
+    return out
 
 
 def bare_jacobian_loop(robot: Robot, q: np.ndarray, frame: str | None = None) -> None:

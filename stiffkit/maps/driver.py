@@ -155,6 +155,7 @@ def _tasks(chunks, recipe, kernel, sampler, store) -> Iterator[ChunkTask]:
             sampler=None if array else sampler,
             q=sampler.q[start:stop] if array else None,
             sink=None if store is None else store.sink(index, start),
+            extra=sampler.extra_block(None, start, stop) if array else None,
         )
 
 
@@ -260,6 +261,7 @@ def stiffness_map(
     recipe = RobotRecipe.from_robot(robot)
     attrs = _attributes(robot, recipe, sampler, kernel, wrench, payload)
     schema = variable_schema(robot, deflection=kernel.wrench is not None)
+    schema.update(sampler.extra_variables(robot))
     n = sampler.n
 
     store, recorded = None, None

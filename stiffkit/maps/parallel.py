@@ -56,6 +56,9 @@ class ChunkTask:
         The configurations, when the map was given an array.
     sink : ChunkSink or None
         Where to save the chunk; None returns the arrays instead.
+    extra : dict of str to ndarray, optional
+        The sampler's extra variables for these samples (:meth:`Sampler.extra_block`), when
+        the map was given an array sampler.
     """
 
     index: int
@@ -66,6 +69,7 @@ class ChunkTask:
     sampler: Sampler | None = None
     q: np.ndarray | None = None
     sink: ChunkSink | None = None
+    extra: dict | None = None
 
 
 def run_chunk(task: ChunkTask) -> tuple[int, dict | None]:
@@ -80,6 +84,10 @@ def run_chunk(task: ChunkTask) -> tuple[int, dict | None]:
             warnings.simplefilter("ignore", JointLimitWarning)
             q = task.sampler.block(robot, task.start, task.stop)
     arrays = compute_block(robot, q, task.kernel)
+    if task.extra:
+        arrays.update(task.extra)
+    elif task.sampler is not None:
+        arrays.update(task.sampler.extra_block(robot, task.start, task.stop))
     if task.sink is not None:
         task.sink.write(arrays)
         return task.index, None

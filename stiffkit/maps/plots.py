@@ -164,8 +164,13 @@ def plot_grid_slice(ds, index: str = "k_min", *, joints=None, at=None, ax=None,
 
 def plot_map(ds, index: str = "k_min", *, log: bool = True):
     """One figure: the histogram of ``index``, the tool positions coloured by it and, for grid
-    maps, a 2-D slice. Returns the Figure."""
+    maps, a 2-D slice (for task-space maps: the heatmap over the tool plane,
+    :func:`stiffkit.task.plots.plot_task_figure`). Returns the Figure."""
     check_index(ds, index)
+    if ds.attrs.get("sampler") == "task":
+        from ..task.plots import plot_task_figure
+
+        return plot_task_figure(ds, index, log=log)
     plt = _plt("plot_map")
     grid = ds.attrs.get("sampler") == "grid" and sum(
         len(v) > 1 for v in grid_axes(ds)[1]) >= 2

@@ -149,6 +149,19 @@ class Sampler(ABC):
     def check(self, robot: Robot) -> None:  # noqa: B027 - optional hook, nothing by default
         """Raise :class:`InputError` if the sampler cannot sample this robot."""
 
+    def extra_variables(self, robot: Robot) -> dict[str, tuple[tuple[str, ...], dict]]:
+        """Variables the sampler adds to the map, name → (dims, attributes) (none here).
+
+        A sampler with extras (e.g. :class:`stiffkit.task.maps.TaskSampler`: the target cell,
+        the free angle, whether a cell is reachable) returns their per-sample values from
+        :meth:`extra_block`; the map stores them beside the kernel's arrays.
+        """
+        return {}
+
+    def extra_block(self, robot: Robot, start: int, stop: int) -> dict[str, np.ndarray]:
+        """Values of :meth:`extra_variables` for samples ``start .. stop-1``."""
+        return {}
+
 
 @dataclass(frozen=True)
 class _BoxSampler(Sampler):

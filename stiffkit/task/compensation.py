@@ -158,7 +158,8 @@ def compensate(robot, q, wrench, *, frame: str | None = None, method: str = "joi
     p_c, R_c = p_n.copy(), R_n.copy()
     dx = dx0
     it = 0
-    for it in range(1, max_iter + 1):
+    while it < max_iter:
+        it += 1
         b = chain.kinematics(theta, joints=False)
         e = _error(b, dx, p_n, R_n)
         if (np.max(np.linalg.norm(e[:, :3], axis=1)) <= tol * scale_p

@@ -166,8 +166,9 @@ def read_path(path) -> PathData:
     forces = [c in data for c in ("fx", "fy", "fz")]
     moments = [c in data for c in ("mx", "my", "mz")]
     if any(forces) and not all(forces):
+        absent = [c for c in ("fx", "fy", "fz") if c not in data]
         raise PathFileError(f"{path}: a wrench needs all of fx, fy, fz [N] (missing "
-                            f"{', '.join(c for c, h in zip(('fx', 'fy', 'fz'), forces, strict=True) if not h)})")
+                            f"{', '.join(absent)})")
     if any(moments) and not all(forces):
         raise PathFileError(f"{path}: moments mx, my, mz need the forces fx, fy, fz [N] too")
     if all(forces):

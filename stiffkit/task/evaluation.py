@@ -203,7 +203,7 @@ class Derivatives:
     def _compute_compliance(self, method: str):
         from ..stiffness import cartesian_stiffness
 
-        robot, model, data = self.robot, self.robot.model, self.data
+        robot = self.robot
         C = cartesian_stiffness(robot, self.q, frame=self.frame, method=method).compliance
         c = joint_compliances(robot)
         J, dJ = self.J, self.dJ

@@ -132,9 +132,10 @@ class IKResult:
                           "free_angle": "rad"}}
 
     def table(self) -> str:
+        kind = ("full pose" if self.free_axis is None else
+                f"5-DoF, free axis {self.free_axis.tolist()}")
         lines = [f"{len(self)} IK solution(s) of {self.robot} at frame {self.frame!r} "
-                 f"({'5-DoF, free axis ' + str(self.free_axis.tolist()) if self.free_axis is not None else 'full pose'}; "
-                 f"{self.outside_limits} more outside the joint limits)",
+                 f"({kind}; {self.outside_limits} more outside the joint limits)",
                  f"  {'branch':<28}{'free angle':>11}{'σ_min':>9}{'|Δp| [m]':>11}"
                  f"{'|Δφ| [rad]':>12}  q [deg]"]
         for s in self.solutions:

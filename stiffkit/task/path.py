@@ -44,6 +44,10 @@ from .targets import TaskTarget, as_free_axis
 __all__ = ["plan_path", "PathResult", "path_targets"]
 
 
+#: Default joint-step bound between waypoints [rad].
+_TEN_DEGREES = math.radians(10.0)
+
+
 def path_targets(data: PathData, free_axis) -> np.ndarray:
     """Frame → world placements (n, 4, 4) of a path's waypoints (module docstring)."""
     n = len(data)
@@ -130,7 +134,8 @@ class PathResult:
     def table(self, every: int = 1) -> str:
         """Waypoint, branch, free angle, objective and the tool deflection [mm] (chosen vs
         reference) as text."""
-        head = (f"{'wp':>5} {'branch':<27}{'φ [deg]':>9}{self.objective + ' [' + self.unit + ']':>24}"
+        name = f"{self.objective} [{self.unit}]"
+        head = (f"{'wp':>5} {'branch':<27}{'φ [deg]':>9}{name:>24}"
                 f"{'|δp| [mm]':>11}{'ref |δp| [mm]':>15}")
         lines = [head]
         for k in range(0, len(self), max(1, int(every))):
@@ -206,7 +211,7 @@ def _steps(chain, max_joint_step) -> np.ndarray:
 
 
 def plan_path(robot, path, *, frame: str | None = None, free_axis="z", objective="compliance",
-              method: str = "joints", max_joint_step=math.radians(10.0), wrench=None,
+              method: str = "joints", max_joint_step=_TEN_DEGREES, wrench=None,
               free_step: float = math.radians(5.0), margin: float = 0.0,
               min_sigma: float = 0.0, reference=None, starts: int = 16, seed: int = 0,
               reseed_every: int = 50) -> PathResult:

@@ -84,8 +84,8 @@ class PostureResult:
         Smallest singular value of the frame Jacobian at the optimum.
     position_error, rotation_error : float
         IK residual at the optimum [m, rad].
-    reference_q, reference_value : ndarray or None, float
-        The reference posture and its objective value.
+    reference_q, reference_value, reference_free_angle : ndarray or None, float, float
+        The reference posture, its objective value and free angle [rad].
     improvement : float
         Relative gain over the reference: ``(ref - value)/|ref|`` when minimising,
         ``(value - ref)/|ref|`` when maximising (NaN without a reference).
@@ -112,6 +112,7 @@ class PostureResult:
     rotation_error: float
     reference_q: np.ndarray | None
     reference_value: float
+    reference_free_angle: float
     improvement: float
     curves: tuple
     how: str
@@ -146,6 +147,8 @@ class PostureResult:
             "reference_q": None if self.reference_q is None else self.reference_q.tolist(),
             "reference_value": None if math.isnan(self.reference_value) else
             self.reference_value,
+            "reference_free_angle": None if math.isnan(self.reference_free_angle) else
+            self.reference_free_angle,
             "improvement": None if math.isnan(self.improvement) else self.improvement,
             "target": self.target.tolist(),
             "free_axis": None if self.free_axis is None else self.free_axis.tolist(),
@@ -172,9 +175,9 @@ def _check_method(method: str) -> str:
     return method
 
 
-def _reference(chain, tgt, reference, pb) -> tuple[np.ndarray | None, float]:
+def _reference(chain, tgt, reference, pb) -> tuple[np.ndarray | None, float, float]:
     if reference is None:
-        return None, math.nan
+        return None, math.nan, math.nan
     th = chain.coordinates(np.asarray(reference, dtype=float)[None])
     b = chain.kinematics(th, joints=False)
     dp = float(np.linalg.norm(b.position[0] - tgt.position))
@@ -187,7 +190,8 @@ def _reference(chain, tgt, reference, pb) -> tuple[np.ndarray | None, float]:
     if dp > 1e-6 or dr > 1e-6:
         raise InputError(f"the reference posture does not reach the target: its frame is "
                          f"{dp:.4g} m and {dr:.4g} rad off; give a configuration on the target")
-    return chain.configurations(th)[0], float(pb.values(th)[0])
+    phi = float(free_angle_of(tgt, b.rotation[0])) if tgt.free_axis is not None else 0.0
+    return chain.configurations(th)[0], float(pb.values(th)[0]), phi
 
 
 def optimize_posture(robot, target, *, frame: str | None = None, free_axis="z",
@@ -275,7 +279,7 @@ def optimize_posture(robot, target, *, frame: str | None = None, free_axis="z",
     rep, _ = chain.representative(th, ref_theta)
     batch = chain.kinematics(rep)
     value = float(pb.values(rep)[0])
-    ref_q, ref_value = _reference(chain, tgt, reference, pb)
+    ref_q, ref_value, ref_phi = _reference(chain, tgt, reference, pb)
     improvement = math.nan
     if ref_q is not None and ref_value != 0:
         improvement = obj.sign * (ref_value - value) / abs(ref_value)
@@ -294,7 +298,8 @@ def optimize_posture(robot, target, *, frame: str | None = None, free_axis="z",
         else 0.0,
         sigma_min=float(chain.sigma_min(batch.jacobian)[0]),
         position_error=float(res.position_error[0]), rotation_error=float(res.rotation_error[0]),
-        reference_q=ref_q, reference_value=ref_value, improvement=improvement, curves=curves,
+        reference_q=ref_q, reference_value=ref_value, reference_free_angle=ref_phi,
+        improvement=improvement, curves=curves,
         how=how, frame=chain.frame, method=method, robot=robot.name, target=tgt.placement,
         free_axis=tgt.free_axis, evaluations=pb.evaluations)
 
@@ -357,7 +362,7 @@ def _candidates(pb, sheets, scan, refine: bool) -> dict:
             vals = [s * grid[b, j] if fe else math.inf for j, _, fe in nb]
             if all(fe for _, _, fe in nb) and f <= vals[0] and f <= vals[1]:
                 inner.append((b, k))
-            for (j, fo, fe), sgn in zip(nb, (-1, 1), strict=True):
+            for (_, fo, fe), sgn in zip(nb, (-1, 1), strict=True):
                 if fo and not fe and f <= vals[1 if sgn < 0 else 0]:
                     bound.append((b, k, sgn))
         if inner:

@@ -1,7 +1,8 @@
 r"""Rotations on plain arrays (batched over leading axes): exp, log, axis-angle, quaternions.
 
-Conventions: a rotation vector :math:`\omega = \theta u` [rad] with :math:`R = \exp([\omega]_\times)`
-(Rodrigues); quaternions ``(w, x, y, z)``; roll-pitch-yaw as in URDF,
+Conventions: a rotation vector :math:`\omega = \theta u` [rad] with
+:math:`R = \exp([\omega]_\times)` (Rodrigues); quaternions ``(w, x, y, z)``; roll-pitch-yaw
+as in URDF,
 :math:`R = R_z(\text{yaw}) R_y(\text{pitch}) R_x(\text{roll})`.
 """
 

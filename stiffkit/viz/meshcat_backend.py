@@ -349,6 +349,9 @@ class Viewer:
         import meshcat.geometry as mg
 
         kwargs.setdefault("reach", float(self.robot.length_scale))
+        cell = getattr(source, "attrs", {}).get("cell_size")
+        if cell is not None and kwargs.get("point_size") is None:
+            kwargs["point_size"] = float(cell)  # a task-space map: cells drawn edge to edge
         cloud = point_cloud_overlay(source, index, **kwargs)
         self._cloud = cloud
         self.node(cloud.name).set_object(mg.PointCloud(

@@ -493,6 +493,8 @@ def point_cloud_overlay(
     if pos.ndim != 2 or pos.shape[1] != 3 or pos.shape[0] != val.size:
         raise InputError(f"positions must be (n, 3) and values (n,); got {pos.shape} and "
                          f"{val.shape}")
+    drawn = np.all(np.isfinite(pos), axis=1)  # samples with no position (masked cells of a
+    pos, val = pos[drawn], val[drawn]         # task-space map) are not drawn
     finite = val[np.isfinite(val) & ((val > 0) if log else True)]
     lo = float(np.min(finite)) if vmin is None and finite.size else vmin
     hi = float(np.max(finite)) if vmax is None and finite.size else vmax
