@@ -10,12 +10,14 @@ is at the frame's origin with world axes (``LOCAL_WORLD_ALIGNED``).
 :class:`Derivatives` (one configuration) gives the derivatives of those quantities with
 respect to the joint coordinates ``θ`` (``nv``), analytically:
 
-- ``∂J/∂θ_k`` from Pinocchio's kinematic Hessian;
+- ``∂J/∂θ_k`` from Pinocchio's kinematic Hessian (for models with mimic joints, which it
+  does not cover, by central differences of the frame Jacobian);
 - ``∂C/∂θ_k = ∂J_k c Jᵀ + J c ∂J_kᵀ + Σ_e (∂X_e C_e X_eᵀ + X_e C_e ∂X_eᵀ)`` with, for an element
   on joint ``i`` at ``(R, p_e)`` and the frame at ``p_F``, ``X = [[R, [p]× R], [0, R]]``,
   ``p = p_e - p_F``, ``∂R = s_ik [ω_k]× R``, ``∂p_e = s_ik (v_k + ω_k × p_e)``,
   ``∂p_F = J_v[:, k]`` (``(v_k, ω_k)`` the world-frame Jacobian column of joint ``k``,
-  ``s_ik`` = 1 where joint ``k`` moves joint ``i``);
+  ``s_ik`` = 1 where joint ``k`` moves joint ``i``; for models with mimic joints, central
+  differences of the batched compliance);
 - ``∂M/∂θ_k`` from Pinocchio's RNEA derivatives: ``∂τ/∂q`` at ``(q, v = 0, a = e_j)`` minus
   the same at ``a = 0`` is ``∂(M e_j)/∂q``.
 """
@@ -164,16 +166,38 @@ class Derivatives:
         self.q = np.array(as_configuration(robot, q, warn_limits=False))
         self.data = data = model.createData()
         pin.computeJointJacobians(model, data, self.q)
-        pin.computeJointKinematicHessians(model, data)
         pin.updateFramePlacements(model, data)
         self.fid = robot.frame_id(frame)
         lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         self.J = np.array(pin.getFrameJacobian(model, data, self.fid, lwa)).reshape(6, model.nv)
-        self.dJ = np.transpose(frame_hessian(model, data, self.fid), (2, 0, 1))
+        try:
+            pin.computeJointKinematicHessians(model, data)
+            self.dJ = np.transpose(frame_hessian(model, data, self.fid), (2, 0, 1))
+        except RuntimeError:  # Pinocchio 4.1 has no kinematic Hessian for mimic joints
+            self.dJ = self._jacobian_differences()
         M = data.oMf[self.fid]
         self.R, self.p = np.array(M.rotation), np.array(M.translation)
         self.omega = self.J[3:].T.copy()  # world angular velocity per joint (0 if not moving)
         self._C: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+
+    def _jacobian_differences(self, h: float = 1e-7) -> np.ndarray:
+        """``∂J/∂θ_k`` by central differences of Pinocchio's frame Jacobian (models whose
+        kinematic Hessian Pinocchio does not compute), error ``O(h²)``."""
+        model = self.robot.model
+        data = model.createData()
+        lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        out = np.empty((model.nv, 6, model.nv))
+        for k in range(model.nv):
+            e = np.zeros(model.nv)
+            e[k] = h
+            Jp = pin.computeFrameJacobian(model, data, pin.integrate(model, self.q, e), self.fid,
+                                          lwa)
+            Jm = pin.computeFrameJacobian(model, data, pin.integrate(model, self.q, -e),
+                                          self.fid, lwa)
+            out[k] = (np.reshape(Jp, (6, -1)) - np.reshape(Jm, (6, -1))) / (2 * h)
+        pin.computeJointJacobians(model, self.data, self.q)  # data as before
+        pin.updateFramePlacements(model, self.data)
+        return out
 
     def direction(self, spec) -> tuple[np.ndarray, np.ndarray]:
         """A unit direction (3,) in world axes and its derivative (nv, 3)."""
@@ -210,11 +234,25 @@ class Derivatives:
         JcT = (J * c).T
         half = dJ @ JcT  # (nv, 6, 6): ∂J_k c Jᵀ
         dC = half + np.swapaxes(half, 1, 2)
-        if method == "vjm":
+        if method == "vjm" and robot.mimic_joints:
+            dC = self._compliance_differences(method)
+        elif method == "vjm":
             dC = dC + self._d_elements()
         elif method != "joints":
             raise InputError(f"analytic derivatives cover methods joints and vjm, not {method!r}")
         return C, dC
+
+    def _compliance_differences(self, method: str, h: float = 1e-6) -> np.ndarray:
+        """``∂C/∂θ_k`` by central differences of the batched compliance (models with mimic
+        joints, whose world Jacobian has extra columns), error ``O(h²)``."""
+        model = self.robot.model
+        Q = []
+        for k in range(model.nv):
+            e = np.zeros(model.nv)
+            e[k] = h
+            Q += [pin.integrate(model, self.q, e), pin.integrate(model, self.q, -e)]
+        C = Evaluation(self.robot, self.frame, method, np.array(Q)).compliance()
+        return (C[0::2] - C[1::2]) / (2 * h)
 
     def _d_elements(self) -> np.ndarray:
         robot, model, data = self.robot, self.robot.model, self.data
