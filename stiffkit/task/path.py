@@ -95,8 +95,9 @@ class PathResult:
         ``C w`` [m, rad] at the chosen and at the reference postures (NaN where the reference
         does not reach).
     reference_q : ndarray (n, nq) or None
-        The reference (taught) postures: given, or the free angle 0 on the branch chosen at the
-        first waypoint.
+        The reference (taught) postures: given, or the free angle 0 followed from the first
+        waypoint on the branch chosen there (or, where that branch does not reach φ = 0 within
+        the limits, the nearest branch that does); NaN rows where it is lost.
     reference_value : ndarray (n,)
     targets : ndarray (n, 4, 4)
     objective, unit, sense, frame, method, robot : str
@@ -494,6 +495,17 @@ def _reference(chain, T, e, reference, TH, FOUND, b0, phi) -> np.ndarray:
                              f"the tool is {dp[bad[0]]:.4g} m away")
         return th
     j0 = int(np.argmin(np.abs((phi + np.pi) % (2 * np.pi) - np.pi)))
+    # the branch chosen at the first waypoint if it reaches φ = 0 there within the limits,
+    # else the one (reaching it) whose joints are nearest
+    cand = np.flatnonzero(FOUND[0, :, j0])
+    if cand.size:
+        _, within = chain.representative(TH[0, cand, j0])
+        if np.any(within):
+            cand = cand[within]
+        if b0 not in cand:
+            d = np.max(np.abs(chain.wrapped_difference(TH[0, cand, j0], TH[0, b0][
+                np.argmax(FOUND[0, b0])])), axis=1)
+            b0 = int(cand[np.argmin(d)])
     out = np.where(FOUND[:, b0, j0][:, None], TH[:, b0, j0], np.nan)
     rep, within = chain.representative(np.where(np.isfinite(out), out, 0.0))
     rep[~within | ~np.all(np.isfinite(out), axis=1)] = np.nan
