@@ -148,7 +148,11 @@ def test_csv_units_and_roundtrip(fanuc, tmp_path):
     np.testing.assert_allclose(pa.wrench, pb.wrench, rtol=1e-12)
     ra = plan_path(fanuc, a, max_joint_step=math.radians(5))
     rb = plan_path(fanuc, b, max_joint_step=math.radians(5))
-    np.testing.assert_allclose(ra.q, rb.q, atol=1e-9)
+    # the same objective along the path (a spherical wrist's flipped twin has the very same
+    # compliance, so the postures may differ by the flip) and the same tool poses
+    np.testing.assert_allclose(ra.value, rb.value, rtol=1e-9)
+    for qa, qb in zip(ra.q, rb.q, strict=True):
+        np.testing.assert_allclose(pose_of(fanuc, qa), pose_of(fanuc, qb), atol=1e-9)
     out = ra.write_joints(tmp_path / "joints.csv", fanuc)
     np.testing.assert_allclose(read_joints(out, fanuc), ra.theta, rtol=0, atol=0)
     deg = ra.write_joints(tmp_path / "deg.csv", fanuc, degrees=True)

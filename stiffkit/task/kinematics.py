@@ -92,10 +92,15 @@ class Chain:
         self._scale = np.array([1.0 / self.length] * 3 + [1.0] * 3)
         self._fk = FrameKinematics(robot, frame, [j.id for j in self.joints])
         self._data = robot.model.createData()
+        self._plain = robot.nq == robot.nv and all(
+            j.kind != "continuous" and j.idx_q == j.idx_v for j in robot.joints) and len(
+            robot.joints) == robot.nq
 
     # ----------------------------------------------------------------- coordinates
     def configurations(self, theta) -> np.ndarray:
         """Configurations (n, nq) from joint coordinates (n, nv) [rad or m]."""
+        if self._plain:  # q and θ coincide (no continuous joints, every coordinate a joint's)
+            return np.ascontiguousarray(np.atleast_2d(theta), dtype=float)
         return to_configurations(self.robot, np.asarray(theta, dtype=float))
 
     def coordinates(self, q) -> np.ndarray:

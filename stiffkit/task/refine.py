@@ -140,7 +140,7 @@ def refine_minima(pb: Problem, theta, lo, hi, *, iterations: int = 30, xtol: flo
     return x, th, fx, ok
 
 
-def refine_boundaries(pb: Problem, theta_in, phi_in, phi_out, *, iterations: int = 40):
+def refine_boundaries(pb: Problem, theta_in, phi_in, phi_out, *, iterations: int = 26):
     """Bisect between feasible points ``(theta_in, phi_in)`` and infeasible free angles
     ``phi_out`` (n,) for the last feasible point. Returns ``(phi, theta, value)``."""
     x_in = np.array(phi_in, dtype=float)

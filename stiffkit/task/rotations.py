@@ -44,22 +44,25 @@ def log3(R) -> np.ndarray:
     Exact near 0 (series) and near π (from the symmetric part, where ``sin θ`` vanishes).
     """
     R = np.asarray(R, dtype=float)
-    c = np.clip(0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
+    c = 0.5 * (R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0)
     v = np.empty(R.shape[:-1])
     v[..., 0] = R[..., 2, 1] - R[..., 1, 2]
     v[..., 1] = R[..., 0, 2] - R[..., 2, 0]
     v[..., 2] = R[..., 1, 0] - R[..., 0, 1]  # 2 sin θ u
-    s = 0.5 * np.sqrt(np.einsum("...i,...i->...", v, v))
-    th = np.arctan2(s, c)
-    th2 = th * th
-    f = np.where(th < 1e-4, 0.5 + th2 / 12.0 + 7.0 * th2 * th2 / 720.0,
-                 th / (2.0 * np.maximum(s, 1e-300)))
+    s = 0.5 * np.sqrt((v * v).sum(axis=-1))
+    th = np.arctan2(s, c)  # exact at both ends, no clipping needed
+    small = th < 1e-4
+    f = th / (2.0 * np.maximum(s, 1e-300))
+    if np.any(small):
+        th2 = th * th
+        f = np.where(small, 0.5 + th2 / 12.0 + 7.0 * th2 * th2 / 720.0, f)
     out = f[..., None] * v
     near_pi = s < 1e-5
     if np.any(near_pi & (th > 1.0)):
         near_pi &= th > 1.0
         Rn = R[near_pi]
         cn = c[near_pi]
+        cn = np.clip(cn, -1.0, 1.0)
         B = 0.5 * (Rn + np.swapaxes(Rn, -1, -2)) - cn[:, None, None] * np.eye(3)
         B = B / (1.0 - cn)[:, None, None]  # u uᵀ
         i = np.argmax(np.diagonal(B, axis1=-2, axis2=-1), axis=-1)

@@ -143,7 +143,7 @@ def _tangent(J: np.ndarray, a: np.ndarray, active: np.ndarray) -> np.ndarray:
 
 def trace(chain: Chain, target: TaskTarget, phi: np.ndarray, periodic: bool, seeds: np.ndarray,
           index: np.ndarray, sign: np.ndarray, steps: np.ndarray, *, tol: float = 1e-9,
-          coarse: int = 10, coarse_tol: float = 1e-6, min_fraction: float = 1 / 16):
+          coarse: int = 5, coarse_tol: float = 1e-6, min_fraction: float = 1 / 16):
     """Follow each seed (m, nv) from grid index ``index`` in direction ``sign`` (±1) for
     ``steps`` grid steps (all rows at once).
 
@@ -197,7 +197,7 @@ def trace(chain: Chain, target: TaskTarget, phi: np.ndarray, periodic: bool, see
         pred = cur[rows] + (sign[rows] * ds)[:, None] * t_cur[rows] + (
             0.5 * ds * ds * sign[rows])[:, None] * curv
         rot = target.rotation_at(phi[start[rows]] + sign[rows] * (at[rows] + ds))
-        res = newton(chain, pred, target.position, rot, tol=coarse_tol, max_iter=5,
+        res = newton(chain, pred, target.position, rot, tol=coarse_tol, max_iter=3,
                      max_step=0.2)
         move = np.max(np.abs(res.theta - pred), axis=1)
         ok = res.converged & (move <= MAX_CORRECTION) & (
@@ -302,7 +302,7 @@ def _merge(chain: Chain, theta: np.ndarray, found: np.ndarray):
 
 
 def find_sheets(chain: Chain, target: TaskTarget, *, step: float, starts: int = 16,
-                seed_angles: int = 4, rng=None, tol: float = 1e-9, coarse: int = 10):
+                seed_angles: int = 4, rng=None, tol: float = 1e-9, coarse: int = 5):
     """The IK branches of ``target`` over the free-angle grid (module docstring).
 
     Every distinct seed is followed both ways until it meets another row on the same branch,
