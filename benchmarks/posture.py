@@ -184,9 +184,9 @@ def main() -> None:
           f"({post['baseline_feasible_starts']} starts feasible), {post['baseline_s']:.1f} s, "
           f"{post['baseline_evaluations']} objective evaluations")
     print(f"  taught posture            : {post['taught_value']:.6g}")
-    print(f"  value ratio stiffkit / SLSQP: {post['value_ratio']:.6f} (target <= 1); speed-up "
-          f"{post['speedup']:.0f}x (target >= 100x); stiffkit {post['stiffkit_s']:.3f} s "
-          "(target < 1 s)")
+    print(f"  stiffkit - SLSQP: {post['value_ratio'] - 1:+.2g} relative (target <= 0, or equal "
+          f"to round-off); speed-up {post['speedup']:.0f}x (target >= 100x); stiffkit "
+          f"{post['stiffkit_s']:.3f} s (target < 1 s)")
     print(f"path: {path['waypoints']} waypoints in {path['seconds']:.1f} s (target < 30 s), "
           f"largest joint step {path['largest_step_deg']:.3g}° (bound 2°), "
           f"{path['switches']} branch switch(es)")

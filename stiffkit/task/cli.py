@@ -127,6 +127,20 @@ def _objective_options(s) -> None:
     s.add_argument("--free-step-deg", type=float, help="free-angle grid [deg]")
 
 
+def _save(fig, path) -> None:
+    """Write a figure (PNG) and close it."""
+    from .._optional import pyplot
+
+    fig.savefig(path, dpi=120)
+    pyplot(needed_for="--plot").close(fig)
+    print(f"wrote {path}", file=sys.stderr)
+
+
+def _emit(args, data: dict, text: str) -> None:
+    """One JSON object with ``--json``, else the text."""
+    print(json.dumps(data, indent=2) if args.json else text)
+
+
 def add_task_parsers(sub) -> None:
     """Add ``ik``, ``posture``, ``path`` and ``task-map`` to the ``stiffkit`` subcommands."""
     s = sub.add_parser("ik", help="all inverse-kinematics solutions of a target pose",
@@ -204,10 +218,7 @@ def _ik(args) -> int:
     res = solve_ik(robot, T, frame=args.frame, free_axis=_free_axis(args),
                    free_range=_free_range(args), margin=math.radians(args.margin_deg),
                    starts=args.starts, seed=args.seed)
-    if args.json:
-        print(json.dumps(res.to_dict(), indent=2))
-    else:
-        print(res.table())
+    _emit(args, res.to_dict(), res.table())
     return 0
 
 
@@ -225,17 +236,8 @@ def _posture(args) -> int:
         margin=math.radians(args.margin_deg), min_sigma=args.min_sigma,
         wrench=None if args.wrench is None else _floats(args.wrench, "--wrench"), **kw)
     if args.plot:
-        from .._optional import pyplot
-
-        plt = pyplot(needed_for="--plot")
-        ax = res.plot()
-        ax.figure.savefig(args.plot, dpi=120)
-        plt.close(ax.figure)
-        print(f"wrote {args.plot}", file=sys.stderr)
-    if args.json:
-        print(json.dumps(res.to_dict(), indent=2))
-    else:
-        print(res.summary())
+        _save(res.plot().figure, args.plot)
+    _emit(args, res.to_dict(), res.summary())
     return 0
 
 
@@ -267,13 +269,7 @@ def _path(args) -> int:
         write_joints(args.out_joints, robot, theta)
         print(f"wrote {args.out_joints}", file=sys.stderr)
     if args.plot:
-        from .._optional import pyplot
-
-        plt = pyplot(needed_for="--plot")
-        axes = res.plot()
-        axes[0].figure.savefig(args.plot, dpi=120)
-        plt.close(axes[0].figure)
-        print(f"wrote {args.plot}", file=sys.stderr)
+        _save(res.plot()[0].figure, args.plot)
     if args.json:
         out = res.to_dict()
         if comp is not None:
