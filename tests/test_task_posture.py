@@ -240,3 +240,19 @@ def test_bad_input(ur5):
         Deflection([1, 2, 3])
     with pytest.raises(InputError, match="needs a wrench"):
         optimize_posture(ur5, T, objective="deflection")
+
+
+def test_redundant_arm_full_pose(panda):
+    """The 7-DoF Panda: the best of the self-motion points found reaches the target, its value
+    is the single-call compliance there, and no point of the scan is better."""
+    q = np.array([0.3, -0.4, 0.2, -2.0, 0.1, 1.8, 0.6, 0.02])
+    T = pose_of(panda, q)
+    res = optimize_posture(panda, T, free_axis=None, objective=Compliance([0, 0, 1.0]),
+                           reference=q, starts=32)
+    M = stiffkit.KinematicState(panda, res.q).frame_placement(panda.tip_frame)
+    assert np.linalg.norm(M.translation - T[:3, 3]) < 1e-9
+    assert np.linalg.norm(pin.log3(M.rotation @ T[:3, :3].T)) < 1e-9
+    C = stiffkit.cartesian_stiffness(panda, res.q).compliance
+    assert res.value == pytest.approx(C[2, 2], rel=1e-12)
+    assert res.value <= min(np.nanmin(c.value) for c in res.curves) * (1 + 1e-12)
+    assert len(res.curves) >= 2 and all(c.branch.startswith("branch ") for c in res.curves)

@@ -29,7 +29,7 @@ from ..errors import InputError
 from .branches import branch_label, branch_signs
 from .errors import NoSolutionInLimits, UnreachableTarget
 from .kinematics import Chain, newton
-from .scan import find_sheets, seed_solutions
+from .scan import _distinct, find_sheets, seed_solutions
 from .targets import TaskTarget, as_target
 
 __all__ = ["IKSolution", "IKResult", "solve_ik", "free_angle_of"]
@@ -229,6 +229,14 @@ def solve_ik(robot, target, *, frame: str | None = None, free_axis=None, free_ra
                                         max_iter=40)
         phis = np.zeros(len(theta))
         total = int(starts)
+    elif len(chain.active) > 6:  # redundant: distinct points of the 2-D solution set
+        res = newton(chain, chain.random(int(starts), rng), tgt.position, tgt.rotation,
+                     axis=tgt.free_axis, tol=tol, max_iter=40, max_step=1.0, damping=0.1)
+        theta = _distinct(chain, res.theta[res.converged])
+        phis = free_angle_of(tgt, chain.kinematics(theta, joints=False).rotation) if len(
+            theta) else np.zeros(0)
+        k = int(np.argmin(res.position_error / chain.length + res.rotation_error))
+        best, total = (float(res.position_error[k]), float(res.rotation_error[k])), int(starts)
     else:
         sheets, best = find_sheets(chain, tgt, step=free_step, starts=max(8, int(starts) // 4),
                                    rng=rng)

@@ -5,13 +5,18 @@ angle. :func:`find_sheets` finds them on a grid ``φ_0 .. φ_{N-1}`` (step ``h``
 
 1. **seeds**: damped-Newton IK of the full pose at a few grid angles from random starts within
    the joint limits (:func:`~stiffkit.task.kinematics.newton`), deduplicated modulo 2π;
-2. **continuation**: every distinct seed is followed along the grid in both directions at
-   once, predictor ``θ + h dθ/dφ`` with ``J dθ/dφ = [0; a]`` (``a`` the free axis in world
-   axes: turning the target about its own axis), corrector Newton; a step is kept only when
-   the corrector converges close to the predictor (no jump to another branch), else that
-   direction of that sheet stops (a singular configuration on the way);
-3. seeds at the other grid angles that lie on no sheet found so far start new sheets (a branch
-   that does not exist at the first angle); sheets that coincide anywhere are merged.
+2. **continuation**: every distinct seed is followed in both directions at once, in steps of
+   up to five grid steps: predictor ``θ + Δφ dθ/dφ + Δφ²/2 d²θ/dφ²`` with
+   ``J dθ/dφ = [0; a]`` (``a`` the free axis in world axes: turning the target about its own
+   axis), corrector Newton; a step is kept only when the corrector converges close to the
+   predictor (no jump to another branch), else it is halved, down to 1/16 of a grid step
+   (near a fold, where the free angle turns back and two branches meet, or a singularity);
+   the grid points between the steps are then filled at once (Hermite predictor, Newton);
+3. rows that meet another row on the same branch stop there; rows that coincide anywhere are
+   merged into sheets.
+
+For a redundant arm (more than six joints move the frame) the solutions at one free angle form
+a continuum: the sheets are those followed from up to 8 seeds, a sample of it.
 
 Joint limits are ignored while following (a sheet may leave its limits and come back):
 feasibility is decided per grid point afterwards. A full-pose target (no free axis) is the
@@ -38,6 +43,8 @@ MAX_PREDICTOR = 0.6
 MAX_CORRECTION = 0.1
 #: Two rows meet where their joints agree to this [rad or m] (traced to 1e-6).
 MEET = 1e-4
+#: Seeds followed for a redundant arm (more than six joints move the frame).
+MAX_REDUNDANT_SEEDS = 8
 
 
 @dataclass
@@ -319,6 +326,11 @@ def find_sheets(chain: Chain, target: TaskTarget, *, step: float, starts: int = 
     idx = np.unique(np.round(np.linspace(0, N, K, endpoint=False)).astype(int))
     seeds, where, best = seed_solutions(chain, target, phi, idx, starts, rng)
     total = starts * len(idx)
+    if len(chain.active) > 6 and len(seeds) > MAX_REDUNDANT_SEEDS:
+        # a redundant arm: every start lands on its own point of the self-motion; follow a
+        # spread of them (the optimum is then the best found, not provably global)
+        keep = np.linspace(0, len(seeds) - 1, MAX_REDUNDANT_SEEDS).round().astype(int)
+        seeds, where = seeds[keep], where[keep]
     if len(seeds) == 0:
         return Sheets(phi, periodic, np.zeros((0, N, nv)), np.zeros((0, N), bool), total,
                       np.zeros(0), np.zeros((0, nv))), best
