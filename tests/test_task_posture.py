@@ -254,5 +254,6 @@ def test_redundant_arm_full_pose(panda):
     assert np.linalg.norm(pin.log3(M.rotation @ T[:3, :3].T)) < 1e-9
     C = stiffkit.cartesian_stiffness(panda, res.q).compliance
     assert res.value == pytest.approx(C[2, 2], rel=1e-12)
-    assert res.value <= min(np.nanmin(c.value) for c in res.curves) * (1 + 1e-12)
+    scan = np.concatenate([c.value for c in res.curves])
+    assert res.value <= np.min(scan[np.isfinite(scan)]) * (1 + 1e-12)
     assert len(res.curves) >= 2 and all(c.branch.startswith("branch ") for c in res.curves)
