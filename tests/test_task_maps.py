@@ -132,3 +132,15 @@ def test_heatmap_and_meshcat_slice(fanuc, tmp_path):
     cloud = point_cloud_overlay(ds, "k_min")
     assert len(cloud.positions) == int(ds.attrs["reachable_cells"])
     assert cloud.unit == "N/m"
+
+
+def test_bad_input(fanuc):
+    grid = _grid(fanuc, (3, 3))
+    with pytest.raises(stiffkit.InputError, match="give free_axis"):
+        task_map(fanuc, grid, reference=Q0, objective="compliance")
+    with pytest.raises(stiffkit.InputError, match="orientation"):
+        task_map(fanuc, grid)
+    with pytest.raises(stiffkit.InputError, match="orthogonal"):
+        TaskGrid.plane([0, 0, 0], [1, 0, 0], [1, 1, 0], (0, 1, 2), (0, 1, 2))
+    with pytest.raises(stiffkit.InputError, match="positive integers"):
+        TaskGrid.plane([0, 0, 0], [1, 0, 0], [0, 1, 0], (0, 1, 0), (0, 1, 2))

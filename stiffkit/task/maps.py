@@ -391,6 +391,9 @@ def task_map(robot, grid: TaskGrid, *, rotation=None, reference=None, frame: str
     e = as_free_axis(free_axis)
     obj = None
     phis = np.zeros(1)
+    if e is None and objective is not None:
+        raise InputError("an objective chooses the free angle per cell: give free_axis "
+                         "('x', 'y', 'z' or a unit vector) too")
     if e is not None:
         if objective is None:
             raise InputError("a free axis needs an objective to choose the free angle by")
