@@ -26,8 +26,8 @@ from stiffkit.task import (
     read_joints,
     read_path,
 )
+from stiffkit.task.dp import dynamic_programme
 from stiffkit.task.kinematics import Chain
-from stiffkit.task.path import _dynamic_programme
 
 Q0 = np.radians([10, 20, -10, 30, -40, 20])
 W = np.array([200.0, 100.0, -400.0, 0.0, 0.0, 0.0])
@@ -87,7 +87,7 @@ def test_dynamic_programme_is_optimal():
     feas = rng.random((n, S)) > 0.2
     cost = rng.uniform(0, 1, (n, S))
     step = np.array([0.6, 0.6])
-    picks = _dynamic_programme(chain, rep, feas, cost, step, n)
+    picks = dynamic_programme(chain, rep, feas, cost, step, n)
     best = math.inf
     for seq in itertools.product(range(S), repeat=n):
         if not all(feas[k, s] for k, s in enumerate(seq)):

@@ -32,7 +32,7 @@ from .._arrays import readonly
 from ..errors import InputError
 from ..state import as_wrench
 from .csvfiles import PathData, read_path, write_joints
-from .errors import PathNotFollowable
+from .dp import dynamic_programme, unwind
 from .evaluation import Evaluation
 from .ik import _unreachable, free_angle_of, labels
 from .kinematics import Chain, newton
@@ -262,9 +262,9 @@ def plan_path(robot, path, *, frame: str | None = None, free_axis="z", objective
     phi = sheets.phi
     TH, FOUND = _carry(chain, T, e, sheets, reseed_every, starts, seed)
     value, feas, rep = _evaluate(chain, T, e, phi, TH, FOUND, obj, method, W, min_sigma)
-    picks = _dynamic_programme(chain, rep, feas, obj.sign * value, step, n)
+    picks = dynamic_programme(chain, rep, feas, obj.sign * value, step, n)
     sel_b = picks // len(phi)
-    theta = _unwind(chain, rep[np.arange(n), picks], step)
+    theta = unwind(chain, rep[np.arange(n), picks], step)
     batch = chain.kinematics(theta)
     names = labels(chain, batch, sel_b)
     switches = tuple((k, names[k - 1], names[k]) for k in range(1, n) if names[k] != names[k - 1])
@@ -406,78 +406,6 @@ def _evaluate(chain, T, e, phi, TH, FOUND, obj, method, W, min_sigma):
         v = obj.values(ev)
         value[kk[ok], ss[ok]] = v[ok]
     return value, feas, rep
-
-
-def _distance(chain, A: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """Largest joint move (|A|, |B|) between states, angles over a full turn wrapped."""
-    wrap = chain.angular & ((chain.upper - chain.lower) >= 2 * np.pi - 1e-9)
-    d = A[:, None, :] - B[None, :, :]
-    d = np.where(wrap, (d + np.pi) % (2 * np.pi) - np.pi, d)
-    return np.abs(d)
-
-
-def _dynamic_programme(chain, rep, feas, cost, step, n) -> np.ndarray:
-    """The state index per waypoint of the cheapest sequence within the joint-step bound."""
-    S = rep.shape[1]
-    V = np.where(feas[0], cost[0], np.inf)
-    back = np.zeros((n, S), dtype=np.int32)
-    if not np.any(np.isfinite(V)):
-        raise PathNotFollowable("waypoint 0 (the first row) has no posture within the joint "
-                                "limits (and σ_min bound)", waypoint=0)
-    for k in range(1, n):
-        prev = np.flatnonzero(np.isfinite(V))
-        cur = np.flatnonzero(feas[k])
-        if cur.size == 0:
-            raise PathNotFollowable(
-                f"waypoint {k} (row {k + 1}) has no posture within the joint limits (and σ_min "
-                "bound): it is out of reach or the limits exclude it", waypoint=k)
-        D = _distance(chain, rep[k - 1, prev], rep[k, cur])  # (p, c, nv)
-        allowed = np.all(D <= step, axis=2)
-        total = np.where(allowed, V[prev][:, None], np.inf)
-        best = np.argmin(total, axis=0)
-        Vk = np.full(S, np.inf)
-        Vk[cur] = total[best, np.arange(cur.size)] + cost[k, cur]
-        if not np.any(np.isfinite(Vk)):
-            ratio = np.max(D / step, axis=2)
-            p, c = np.unravel_index(np.argmin(ratio), ratio.shape)
-            j = int(np.argmax(D[p, c] / step))
-            need = float(D[p, c, j])
-            name = chain.robot.joints[j].name
-            raise PathNotFollowable(
-                f"no posture sequence meets the joint-step bound between waypoints {k - 1} and "
-                f"{k} (rows {k} and {k + 1}): the smallest step there moves joint {name!r} by "
-                f"{need:.4g} {chain.robot.joints[j].position_unit} ({math.degrees(need):.3g}°) "
-                f"against a bound of {step[j]:.4g}; raise max_joint_step to at least that",
-                waypoint=k, needed=need)
-        back[k, cur] = prev[best]
-        V = Vk
-    picks = np.empty(n, dtype=int)
-    picks[-1] = int(np.argmin(V))
-    for k in range(n - 1, 0, -1):
-        picks[k - 1] = back[k, picks[k]]
-    return picks
-
-
-def _unwind(chain, theta, step) -> np.ndarray:
-    """Joint values continuous along the path: each wrapped angle moved to the 2π-equivalent
-    nearest its predecessor (within the limits)."""
-    out = np.array(theta, dtype=float)
-    for k in range(1, len(out)):
-        d = chain.wrapped_difference(out[k], out[k - 1])
-        cand = out[k - 1] + d
-        inside = (cand >= chain.lower - 1e-12) & (cand <= chain.upper + 1e-12)
-        wrap = chain.angular & ((chain.upper - chain.lower) >= 2 * np.pi - 1e-9)
-        use = wrap & inside
-        out[k] = np.where(use, cand, out[k])
-        bad = np.abs(out[k] - out[k - 1]) > step + 1e-9
-        if np.any(bad):
-            j = int(np.flatnonzero(bad)[0])
-            name = chain.robot.joints[j].name
-            raise PathNotFollowable(
-                f"joint {name!r} winds past its limit at waypoint {k} (row {k + 1}): following "
-                "the path continuously would leave [{:.4g}, {:.4g}]".format(
-                    chain.lower[j], chain.upper[j]), waypoint=k)
-    return out
 
 
 def _reference(chain, T, e, reference, TH, FOUND, b0, phi) -> np.ndarray:
