@@ -77,24 +77,29 @@ def read_configuration(robot, *, q: str | None, q_deg: str | None) -> tuple[np.n
         raise InputError("give the configuration with exactly one of --q (rad; m for prismatic "
                          "joints) or --q-deg (deg; m for prismatic joints)")
     if q_deg is not None:
-        values = np.array(number_list(q_deg, "--q-deg"))
-        if values.size != robot.nv:
-            pairs = (" (not cos/sin pairs)" if robot.nq != robot.nv and values.size == robot.nq
-                     else "")
-            raise InputError(
-                f"--q-deg takes one value per joint{pairs}: {robot.nv} for "
-                f"{', '.join(robot.joint_names)} (deg; m for prismatic joints), got "
-                f"{values.size}")
-        out = values.copy()
-        for j in robot.joints:
-            if j.kind != "prismatic":
-                out[j.idx_v] = math.radians(values[j.idx_v])
-        return out, False
+        return degree_coordinates(robot, q_deg), False
     values = np.array(number_list(q, "--q"))
     hint = degrees_hint(robot, values)
     if hint is not None:
         warnings.warn(hint, JointLimitWarning, stacklevel=2)
     return values, hint is not None
+
+
+def degree_coordinates(robot, text: str, what: str = "--q-deg") -> np.ndarray:
+    """Joint coordinates (nv) [rad or m] from ``text`` in degrees for revolute and continuous
+    joints and metres for prismatic joints (how every ``*-q-deg`` option reads)."""
+    values = np.array(number_list(text, what))
+    if values.size != robot.nv:
+        pairs = (" (not cos/sin pairs)" if robot.nq != robot.nv and values.size == robot.nq
+                 else "")
+        raise InputError(
+            f"{what} takes one value per joint{pairs}: {robot.nv} for "
+            f"{', '.join(robot.joint_names)} (deg; m for prismatic joints), got {values.size}")
+    out = values.copy()
+    for j in robot.joints:
+        if j.kind != "prismatic":
+            out[j.idx_v] = math.radians(values[j.idx_v])
+    return out
 
 
 @contextlib.contextmanager

@@ -15,16 +15,15 @@ import sys
 
 import numpy as np
 
+from .._cli_args import number_list
+from .._cli_joints import degree_coordinates
 from ..errors import InputError
 
 __all__ = ["add_task_parsers"]
 
 
 def _floats(text: str, what: str, n: int | None = None) -> list[float]:
-    try:
-        v = [float(x) for x in text.replace(" ", "").split(",") if x != ""]
-    except ValueError:
-        raise InputError(f"{what}: expected comma-separated numbers, got {text!r}") from None
+    v = number_list(text, what)
     if n is not None and len(v) != n:
         raise InputError(f"{what}: expected {n} numbers, got {len(v)} ({text!r})")
     return v
@@ -61,7 +60,7 @@ def _target(args, robot):
     if args.at_q_deg is not None:
         if args.xyz is not None:
             raise InputError("give the target by --at-q-deg or by --xyz, not both")
-        q = np.radians(_floats(args.at_q_deg, "--at-q-deg"))
+        q = degree_coordinates(robot, args.at_q_deg, "--at-q-deg")
         return pose_of(robot, q, args.frame), q
     if args.xyz is None:
         raise InputError("give the target: --xyz X,Y,Z [m] with --rpy, --quat or --axis, or "
@@ -158,7 +157,8 @@ def add_task_parsers(sub) -> None:
                        "reference (--at-q-deg or --reference-q-deg).")
     _target_options(s, free_default="z")
     _objective_options(s)
-    s.add_argument("--reference-q-deg", metavar="V,...", help="reference posture [deg]")
+    s.add_argument("--reference-q-deg", metavar="V,...",
+                   help="reference posture [deg; m for prismatic joints]")
     s.add_argument("--plot", metavar="PNG", help="objective over the free angle per branch")
     s.set_defaults(func=_posture)
 
@@ -201,7 +201,8 @@ def add_task_parsers(sub) -> None:
     s.add_argument("--v-range", required=True, metavar="LO,HI,N")
     s.add_argument("--w-range", metavar="LO,HI,N")
     s.add_argument("--branch", metavar="LABEL", help="branch label to map")
-    s.add_argument("--reference-q-deg", metavar="V,...", help="reference posture [deg]")
+    s.add_argument("--reference-q-deg", metavar="V,...",
+                   help="reference posture [deg; m for prismatic joints]")
     _objective_options(s)
     s.add_argument("--payload", type=float, metavar="KG")
     s.add_argument("--workers", type=int, default=1)
@@ -227,8 +228,8 @@ def _posture(args) -> int:
 
     robot = _robot(args)
     T, q_at = _target(args, robot)
-    ref = q_at if args.reference_q_deg is None else np.radians(
-        _floats(args.reference_q_deg, "--reference-q-deg"))
+    ref = q_at if args.reference_q_deg is None else degree_coordinates(
+        robot, args.reference_q_deg, "--reference-q-deg")
     kw = {} if args.free_step_deg is None else {"free_step": math.radians(args.free_step_deg)}
     res = optimize_posture(
         robot, T, frame=args.frame, free_axis=_free_axis(args), objective=_objective(args),
@@ -298,8 +299,8 @@ def _task_map(args) -> int:
     T = q_at = None
     if args.at_q_deg is not None or args.xyz is not None:
         T, q_at = _target(args, robot)
-    ref = q_at if args.reference_q_deg is None else np.radians(
-        _floats(args.reference_q_deg, "--reference-q-deg"))
+    ref = q_at if args.reference_q_deg is None else degree_coordinates(
+        robot, args.reference_q_deg, "--reference-q-deg")
     origin = _floats(args.origin, "--origin", 3) if args.origin else (
         None if T is None else T[:3, 3])
     if origin is None:
