@@ -49,7 +49,7 @@ import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -57,6 +57,9 @@ from .core.materials import BUILTIN_MATERIALS, Material
 from .core.sections import Section
 from .errors import SpecError
 from .link_matrix import LinkMatrix
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .uncertainty.spec_section import SpecUncertainty
 
 __all__ = [
     "JointSpec",
@@ -76,7 +79,7 @@ CLOSURE_TYPES = ("weld", "revolute", "spherical")
 STIFFNESS_RANGE = (1.0e-30, 1.0e30)
 _JOINT_KEYS = ("stiffness", "tilt", "radial", "axial")
 _LINK_KEYS = ("material", "section", "points", "y_axis", "shear", "matrix", "mesh")
-_TOP_KEYS = ("materials", "joints", "links", "tip", "closures")
+_TOP_KEYS = ("materials", "joints", "links", "tip", "closures", "uncertainty")
 
 
 def parse_stiffness(value: Any, where: str, *, allow_free: bool = False) -> float:
@@ -388,6 +391,9 @@ class StiffnessSpec:
     closures : tuple of Closure
     source : str or None
         Where the spec was read from (a path), for messages and result attributes.
+    uncertainty : SpecUncertainty or None
+        Covariance of the compliance parameters (``[uncertainty]`` and per-value ``*_std``
+        keys, :mod:`stiffkit.uncertainty.spec_section`); None when the spec gives none.
     """
 
     joints: dict[str, JointSpec] = field(default_factory=dict)
@@ -396,6 +402,7 @@ class StiffnessSpec:
     tip: str | None = None
     closures: tuple[Closure, ...] = ()
     source: str | None = None
+    uncertainty: SpecUncertainty | None = None
 
     def __post_init__(self) -> None:
         for name, j in self.joints.items():
@@ -407,10 +414,23 @@ class StiffnessSpec:
         if self.tip is not None and not isinstance(self.tip, str):
             raise SpecError(f"tip.frame: expected a frame name, got {self.tip!r}")
         object.__setattr__(self, "closures", tuple(self.closures))
+        if self.uncertainty is not None:
+            from .uncertainty.spec_section import SpecUncertainty
+
+            if not isinstance(self.uncertainty, SpecUncertainty):
+                raise SpecError(f"uncertainty: expected a SpecUncertainty, got "
+                                f"{self.uncertainty!r}")
+            self.uncertainty.check_against(self.joints, self.links)
 
     @classmethod
     def from_dict(cls, data: dict, source: str | None = None) -> StiffnessSpec:
         """Build from a parsed TOML document."""
+        from .uncertainty.spec_section import (
+            SpecUncertainty,
+            split_value_std,
+            value_std_uncertainty,
+        )
+
         data = _check_keys(data, _TOP_KEYS, "spec")
         materials = dict(BUILTIN_MATERIALS)
         materials_t = data.get("materials", {})
@@ -425,10 +445,11 @@ class StiffnessSpec:
         joints_t = data.get("joints", {})
         if not isinstance(joints_t, dict):
             raise SpecError("joints: expected tables [joints.<joint name>]")
-        joints = {name: JointSpec.from_dict(name, t) for name, t in joints_t.items()}
         links_t = data.get("links", {})
         if not isinstance(links_t, dict):
             raise SpecError("links: expected tables [links.<link name>]")
+        joints_t, links_t, per_value = split_value_std(joints_t, links_t)
+        joints = {name: JointSpec.from_dict(name, t) for name, t in joints_t.items()}
         links = {name: LinkSpec.from_dict(name, t, materials) for name, t in links_t.items()}
         tip = None
         if "tip" in data:
@@ -440,7 +461,10 @@ class StiffnessSpec:
         if not isinstance(closures_t, list):
             raise SpecError("closures: expected an array of tables [[closures]]")
         closures = tuple(Closure.from_dict(t, i) for i, t in enumerate(closures_t))
-        return cls(joints, links, materials, tip, closures, source)
+        uncertainty = value_std_uncertainty(per_value, joints)
+        if "uncertainty" in data:
+            uncertainty = SpecUncertainty.from_section(data["uncertainty"]).merged(uncertainty)
+        return cls(joints, links, materials, tip, closures, source, uncertainty)
 
     @classmethod
     def from_toml(cls, text: str, source: str | None = None) -> StiffnessSpec:

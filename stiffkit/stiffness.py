@@ -91,7 +91,7 @@ def _compute(robot: Robot, q, frame, method, reference_frame, mesh=None):
 
 def cartesian_stiffness(
     robot: Robot, q, *, frame: str | None = None, method: str = "joints",
-    reference_frame=LOCAL_WORLD_ALIGNED, mesh: int | None = None,
+    reference_frame=LOCAL_WORLD_ALIGNED, mesh: int | None = None, uncertainty=False,
 ) -> CartesianStiffness:
     r"""Cartesian compliance ``C`` and stiffness ``K = C⁻¹`` of ``frame`` at ``q``.
 
@@ -115,6 +115,12 @@ def cartesian_stiffness(
         Method ``msa``: frame elements per beam span for every link (FEA-style meshing;
         default: each link's spec ``mesh``, 1 if not given); ``details["mesh"]`` says what was
         used.
+    uncertainty : bool, dict or UncertaintyOptions
+        Carry the spec's ``[uncertainty]`` (the identified covariance, :mod:`stiffkit.uncertainty`)
+        to the compliance: returns an :class:`~stiffkit.uncertainty.UncertainStiffness` with
+        ``compliance_covariance`` (6, 6, 6, 6), ``compliance_std`` and intervals at the stated
+        ``confidence`` (delta method, exact for ``joints``, ``vjm``, ``components``; Monte Carlo
+        for ``msa``).
 
     Returns
     -------
@@ -130,7 +136,16 @@ def cartesian_stiffness(
     >>> r.rank, round(r.compliance[0, 0] * 1e3, 6)   # δx per N [mm/N]
     (2, 0.09)
     """
-    return _compute(robot, q, frame, method, reference_frame, mesh)[0]
+    result = _compute(robot, q, frame, method, reference_frame, mesh)[0]
+    if uncertainty is False or uncertainty is None:
+        return result
+    from .uncertainty.cartesian import stiffness_with_uncertainty
+    from .uncertainty.results import as_options
+
+    def recompute(r):
+        return _compute(r, q, frame, method, reference_frame, mesh)[0]
+
+    return stiffness_with_uncertainty(robot, result, as_options(uncertainty), recompute)
 
 
 def cartesian_compliance(robot: Robot, q, **kwargs) -> CartesianStiffness:
@@ -141,7 +156,7 @@ def cartesian_compliance(robot: Robot, q, **kwargs) -> CartesianStiffness:
 def deflection(
     robot: Robot, q, wrench=None, *, frame: str | None = None, method: str = "joints",
     reference_frame=LOCAL_WORLD_ALIGNED, gravity: str | None = None, loaded: bool = False,
-    mesh: int | None = None,
+    mesh: int | None = None, uncertainty=False,
 ) -> Deflection:
     r"""Small compliant displacement of ``frame`` under a wrench and/or self-weight.
 
@@ -161,6 +176,15 @@ def deflection(
         compliance ``J K_t⁻¹ Jᵀ`` with ``K_t = K_θ − K_F`` at the deflected pose
         (:mod:`stiffkit.methods.loaded`). Raises :class:`LoadedInstability` when ``K_t`` stops
         being positive definite (buckling, snap-through).
+    uncertainty : bool, dict or UncertaintyOptions
+        Carry the spec's ``[uncertainty]`` to the displacement: returns an
+        :class:`~stiffkit.uncertainty.UncertainDeflection` with ``displacement_covariance``
+        (6x6 [m², m·rad, rad²]), ``confidence_interval`` and ``prediction_interval`` (adding the
+        measurement noise the identification estimated) at the stated ``confidence``, and the
+        compliance's ``compliance_covariance``. The delta method where the deflection is linear
+        in the compliances (``joints``, ``vjm``, ``components``; exact), Monte Carlo with a seed
+        and the draws stated for loaded mode and ``msa`` (``.propagation`` says which, with the
+        delta-method check).
     Other parameters as :func:`cartesian_stiffness`.
 
     Returns
@@ -170,6 +194,19 @@ def deflection(
         joint springs ``τ`` [N·m or N] (``Jᵀ w`` for a wrench alone) and the joint deflections
         ``δq = K_θ⁻¹ τ``. For a wrench alone, energy balance holds: ``δxᵀ w = δqᵀ τ``.
     """
+    if uncertainty is not False and uncertainty is not None:
+        from .uncertainty.cartesian import deflection_with_uncertainty
+        from .uncertainty.results import as_options
+
+        options = as_options(uncertainty)
+
+        def recompute(r):
+            return deflection(r, q, wrench, frame=frame, method=method,
+                              reference_frame=reference_frame, gravity=gravity, loaded=loaded,
+                              mesh=mesh)
+
+        return deflection_with_uncertainty(robot, recompute(robot), options, recompute,
+                                           loaded=loaded)
     if loaded:
         _mesh_option(method, mesh)
         return _loaded(robot, q, wrench, frame, method, reference_frame, gravity)

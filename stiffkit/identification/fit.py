@@ -11,6 +11,7 @@ Student-t intervals on ``c``, inverted for ``k``.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +19,7 @@ import numpy as np
 from ..errors import InputError
 from ..robot import Robot
 from .measurements import MeasurementError, Measurements, read_measurements
+from .noise import predicted_norm, variance_model
 from .observation import observation_matrix
 from .result import IdentificationResult
 from .solve import LinearFit, solve_weighted
@@ -32,6 +34,8 @@ _MAD_TO_SIGMA = 1.4826
 
 
 def _sqrt_weights(weights, n: int, m: int) -> np.ndarray:
+    if isinstance(weights, str):
+        raise InputError(f"weights must be None, 'deflection' or numbers, got {weights!r}")
     if weights is None:
         return np.ones((n, m))
     try:
@@ -105,9 +109,12 @@ def identify_joint_stiffness(
     components : {"translation", "full"}
         Fit ``[dx, dy, dz]``, or also ``[rx, ry, rz]`` (needs measured rotations; mixing m and
         rad, so give ``weights``).
-    weights : array-like (S,) or (S, m), optional
+    weights : array-like (S,) or (S, m), "deflection" or None
         Per-sample or per-component weights, proportional to inverse noise variances
-        [1/m², 1/rad²]; zero drops a component. Default: all ones.
+        [1/m², 1/rad²]; zero drops a component. Default: all ones. ``"deflection"``: a
+        weighted fit for noise that grows with the deflection — an unweighted fit first, then
+        the variance model ``a + b ‖δp̂‖²`` fitted to its squared residuals (:mod:`.noise`) and
+        the fit repeated with weights ``1 / (a + b ‖δp̂_s‖²)`` (translations only).
     robust : bool
         Iterative outlier rejection. The noise scale is estimated robustly from the weighted
         residual components of all samples, ``σ̂ = 1.4826 · median |r_sk|`` (the MAD about
@@ -127,8 +134,9 @@ def identify_joint_stiffness(
     IdentificationResult
         Stiffness per joint with delta-method standard errors and intervals from the inverted
         compliance interval, the compliances and their covariance, rank and condition number
-        of the column-scaled observation matrix, residuals, dropped samples, and the
-        parameters that the data cannot identify (named, not fitted).
+        of the column-scaled observation matrix, residuals, dropped samples, the parameters
+        that the data cannot identify (named, not fitted), and the measurement noise the fit
+        estimated (``noise_std``, ``noise_relative``; unknown for weights given by hand).
 
     Raises
     ------
@@ -146,6 +154,9 @@ def identify_joint_stiffness(
         )
     if isinstance(confidence, bool) or not (0.0 < float(confidence) < 1.0):
         raise InputError(f"confidence must be in (0, 1), got {confidence!r}")
+    if isinstance(weights, str) and weights == "deflection":
+        return _deflection_weighted(robot, measurements, frame=frame, components=components,
+                                    robust=robust, links=links, confidence=confidence)
     frame = robot.tip_frame if frame is None else frame
     obs = observation_matrix(robot, measurements, frame=frame, components=components,
                              links=links)
@@ -171,8 +182,39 @@ def identify_joint_stiffness(
             used = new
             rounds += 1
             fit = solve_weighted(A[used], y[used], sw[used])
-    return _result(robot, frame, components, obs.parameter_names, measurements, A, y, fit,
-                   used, rounds, float(confidence))
+    result = _result(robot, frame, components, obs.parameter_names, measurements, A, y, fit,
+                     used, rounds, float(confidence))
+    if weights is None:  # unit weights: σ̂ is the noise of one component [m] (and [rad])
+        full = components == "full"
+        result = replace(result, noise_std=result.sigma,
+                         noise_std_rotation=result.sigma if full else np.nan)
+    else:
+        result = replace(result, weighting="given")
+    return result
+
+
+def _deflection_weighted(robot, measurements, *, frame, components, robust, links, confidence):
+    """The ``weights="deflection"`` fit (see :func:`identify_joint_stiffness`)."""
+    if components != "translation":
+        raise InputError("weights='deflection' models the noise of measured translations: use "
+                         "components='translation'")
+    first = identify_joint_stiffness(robot, measurements, frame=frame, components=components,
+                                     robust=robust, links=links, confidence=confidence)
+    observed = measurements.observed(components)
+    norm = predicted_norm(np.asarray(first.residuals), observed)
+    used = np.asarray(first.used)
+    a, b = variance_model(np.asarray(first.residuals)[used], norm[used])
+    w = np.where(used, 1.0 / (a + b * norm**2), 0.0)
+    res = identify_joint_stiffness(robot, measurements, frame=frame, components=components,
+                                   weights=w, links=links, confidence=confidence)
+    s = res.sigma
+    norms = np.asarray(res.residual_norm)
+    return replace(res, used=used, dropped=first.dropped, dropped_labels=first.dropped_labels,
+                   dropped_rows=first.dropped_rows, rounds=first.rounds,
+                   residual_rms=float(np.sqrt(np.mean(norms[used] ** 2))),
+                   mean_error=float(np.mean(norms[used])),
+                   noise_std=s * np.sqrt(a), noise_relative=s * np.sqrt(b),
+                   weighting="deflection")
 
 
 def _result(robot, frame, components, names, meas, A, y, fit, used, rounds, confidence):

@@ -72,7 +72,9 @@ def _check_components(components: str) -> int:
     return COMPONENTS[components]
 
 
-def _element_groups(robot: Robot, frame: str) -> dict[str, list]:
+def element_groups(robot: Robot, frame: str) -> dict[str, list]:
+    """The compliant elements on the path to ``frame`` grouped by multiplier parameter
+    (``"link X"``, ``"matrix X"``, ``"bearing J"``), base first."""
     groups: dict[str, list] = {}
     for e in compliant_elements(robot, frame):
         groups.setdefault(f"{e.kind} {e.owner}", []).append(e)
@@ -133,7 +135,7 @@ def observation_matrix(robot: Robot, measurements: Measurements, *, frame: str |
     frame = robot.result_frame(frame, method="vjm" if links else "joints")
     groups: dict[str, list] = {}
     if links:
-        groups = _element_groups(robot, frame)
+        groups = element_groups(robot, frame)
         if not groups:
             raise InputError(
                 f"links=True but the spec of {robot.name!r} gives no compliant link (a "

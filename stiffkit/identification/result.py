@@ -94,6 +94,18 @@ class IdentificationResult:
     rounds : int
         Robust-mode refits (0 without ``robust``).
     confidence : float
+    noise_std : float
+        Standard deviation of one measured translation component [m] that the fit estimated
+        (``sigma`` for unit weights); with ``noise_relative`` ρ the variance at a predicted
+        translation ``δp̂`` is ``noise_std² + (ρ ‖δp̂‖)²`` (``weights="deflection"``). NaN for
+        weights given by hand (their noise at a new sample is not known).
+    noise_relative : float
+        ρ [-].
+    noise_std_rotation : float
+        The same for a measured rotation component [rad] (``components="full"``, unit weights);
+        else NaN.
+    weighting : str
+        ``"none"`` (unit weights), ``"given"`` or ``"deflection"``.
     """
 
     robot: str
@@ -124,6 +136,10 @@ class IdentificationResult:
     rounds: int = 0
     confidence: float = 0.95
     stiffness_units: tuple[str, ...] = field(default=(), repr=False)
+    noise_std: float = math.nan
+    noise_relative: float = 0.0
+    noise_std_rotation: float = math.nan
+    weighting: str = "none"
 
     def __post_init__(self) -> None:
         for key in ("estimate", "covariance", "interval", "stiffness", "stiffness_std_error",
@@ -218,9 +234,14 @@ class IdentificationResult:
             "dropped_rows": list(self.dropped_rows),
             "nonpositive": list(self.nonpositive),
             "unidentifiable": dict(self.unidentifiable),
+            "weighting": self.weighting,
+            "noise_std": _json_num(self.noise_std),
+            "noise_relative": _json_num(self.noise_relative),
+            "noise_std_rotation": _json_num(self.noise_std_rotation),
             "units": {"joint_stiffness": "N·m/rad (revolute) or N/m (prismatic)",
                       "compliance": "rad/(N·m) or m/N", "residual_rms": "m",
-                      "link_scale": "-"},
+                      "link_scale": "-", "noise_std": "m", "noise_relative": "-",
+                      "noise_std_rotation": "rad"},
         }
 
     def table(self) -> str:

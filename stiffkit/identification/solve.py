@@ -29,7 +29,8 @@ import numpy as np
 
 from .._arrays import readonly as _readonly
 
-__all__ = ["LinearFit", "solve_weighted", "RANK_RTOL", "ZERO_RTOL", "NULL_TOL"]
+__all__ = ["LinearFit", "WeightedDesign", "decompose", "solve_weighted", "RANK_RTOL",
+           "ZERO_RTOL", "NULL_TOL"]
 
 #: Relative singular-value threshold of the column-scaled matrix for the numerical rank.
 RANK_RTOL = 1e-9
@@ -120,6 +121,109 @@ def scaled_singular_values(A: np.ndarray) -> np.ndarray:
     return np.linalg.svd(A[:, live] / norms[live], compute_uv=False)
 
 
+@dataclass(frozen=True, eq=False)
+class WeightedDesign:
+    """The column-scaled SVD of a weighted design, reusable for many observation vectors.
+
+    Built by :func:`decompose`; :meth:`solve` fits one or many ``y`` (cross-validation folds
+    and Monte Carlo replications share one decomposition).
+
+    Attributes
+    ----------
+    sqrt_w : ndarray (S, m)
+        Square roots of the weights.
+    columns : ndarray of int
+        Unknowns whose columns are excited (the others are never excited).
+    norms : ndarray (P,)
+        Weighted column norms (the scaling ``D⁻¹``).
+    U, sv, Vt : ndarray
+        SVD of the scaled matrix ``B = A_w D`` restricted to ``columns`` (rank ``rank``).
+    rank : int
+    condition : float
+    n_rows : int
+        Rows of positive weight.
+    zero_columns : tuple of int
+    dependent_groups : tuple of tuple of int
+    identifiable : ndarray (P,) of bool
+        Unknowns that are excited and have no component in the null space.
+    cov_factor : ndarray (P, P)
+        ``D V_r Σ_r⁻² V_rᵀ D`` (zero rows/columns for columns never excited): the covariance
+        of the estimates per unit residual variance, the pseudo-inverse of ``A_wᵀ A_w``.
+    """
+
+    sqrt_w: np.ndarray
+    columns: np.ndarray
+    norms: np.ndarray
+    U: np.ndarray
+    sv: np.ndarray
+    Vt: np.ndarray
+    rank: int
+    condition: float
+    n_rows: int
+    zero_columns: tuple[int, ...]
+    dependent_groups: tuple[tuple[int, ...], ...]
+    identifiable: np.ndarray
+    cov_factor: np.ndarray
+
+    @property
+    def dof(self) -> int:
+        """Rows of positive weight minus the rank."""
+        return self.n_rows - self.rank
+
+    @property
+    def hat_diagonal(self) -> np.ndarray:
+        """Leverages (S·m,): the diagonal of the hat matrix ``U_r U_rᵀ`` of the weighted rows."""
+        return np.sum(self.U[:, : self.rank] ** 2, axis=1)
+
+    def solve(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Least-squares coefficients (..., P) and weighted residual sums of squares (...) for
+        observations ``y`` of shape (..., S, m) (any leading batch dimensions)."""
+        y = np.asarray(y, dtype=float)
+        lead = y.shape[:-2]
+        yw = (y * self.sqrt_w).reshape(lead + (-1,))
+        r = self.rank
+        coef = np.zeros(lead + (len(self.norms),))
+        if r == 0:
+            return coef, np.sum(yw**2, axis=-1)
+        proj = yw @ self.U[:, :r]  # (..., r)
+        x = (proj / self.sv[:r]) @ self.Vt[:r]  # scaled coefficients of the live columns
+        coef[..., self.columns] = x / self.norms[self.columns]
+        rss = np.sum((yw - proj @ self.U[:, :r].T) ** 2, axis=-1)
+        return coef, rss
+
+
+def decompose(A: np.ndarray, sqrt_w: np.ndarray) -> WeightedDesign:
+    """The :class:`WeightedDesign` of blocks ``A`` (S, m, P) with square-root weights
+    ``sqrt_w`` (S, m) (see the module docstring)."""
+    S, m, P = A.shape
+    sqrt_w = np.asarray(sqrt_w, dtype=float)
+    Aw = (A * sqrt_w[:, :, None]).reshape(S * m, P)
+    n_rows = int(np.count_nonzero(sqrt_w))
+    norms = np.linalg.norm(Aw, axis=0)
+    top = float(norms.max(initial=0.0))
+    live = norms > ZERO_RTOL * top if top > 0 else np.zeros(P, dtype=bool)
+    zero = tuple(int(i) for i in np.flatnonzero(~live))
+    cols = np.flatnonzero(live)
+    cov = np.zeros((P, P))
+    if not np.any(live):
+        return WeightedDesign(sqrt_w, cols, norms, np.zeros((S * m, 0)), np.zeros(0),
+                              np.zeros((0, 0)), 0, np.inf, n_rows, zero, (),
+                              np.zeros(P, dtype=bool), cov)
+    B = Aw[:, cols] / norms[cols]
+    U, sv, Vt = np.linalg.svd(B, full_matrices=False)
+    r = int(np.sum(sv > RANK_RTOL * sv[0]))
+    condition = float(sv[0] / sv[-1]) if r == len(cols) and not zero else np.inf
+    null = Vt[r:].T
+    involved = np.linalg.norm(null, axis=1) > NULL_TOL if null.size else np.zeros(len(cols), bool)
+    groups = tuple(tuple(int(cols[i]) for i in g) for g in _groups(null, involved))
+    cov[np.ix_(cols, cols)] = ((Vt[:r].T / sv[:r] ** 2) @ Vt[:r]
+                               / np.outer(norms[cols], norms[cols]))
+    identifiable = np.zeros(P, dtype=bool)
+    identifiable[cols[~involved]] = True
+    return WeightedDesign(sqrt_w, cols, norms, U, sv, Vt, r, condition, n_rows, zero, groups,
+                          identifiable, cov)
+
+
 def solve_weighted(A: np.ndarray, y: np.ndarray, sqrt_w: np.ndarray) -> LinearFit:
     """Solve the weighted least-squares problem of the module docstring.
 
@@ -130,36 +234,16 @@ def solve_weighted(A: np.ndarray, y: np.ndarray, sqrt_w: np.ndarray) -> LinearFi
     sqrt_w : ndarray (S, m)
         Square roots of the weights (non-negative).
     """
-    S, m, P = A.shape
-    Aw = (A * sqrt_w[:, :, None]).reshape(S * m, P)
-    yw = (y * sqrt_w).reshape(S * m)
-    n_rows = int(np.count_nonzero(sqrt_w))
-    norms = np.linalg.norm(Aw, axis=0)
-    top = float(norms.max(initial=0.0))
-    live = norms > ZERO_RTOL * top if top > 0 else np.zeros(P, dtype=bool)
-    zero = tuple(int(i) for i in np.flatnonzero(~live))
+    P = A.shape[2]
+    d = decompose(A, sqrt_w)
     estimate = np.full(P, np.nan)
     cov = np.full((P, P), np.nan)
-    coef = np.zeros(P)
-    if not np.any(live):
-        return LinearFit(estimate, cov, coef, 0, np.inf, n_rows, np.nan, zero, (), y.copy())
-    cols = np.flatnonzero(live)
-    B = Aw[:, cols] / norms[cols]
-    U, sv, Vt = np.linalg.svd(B, full_matrices=False)
-    r = int(np.sum(sv > RANK_RTOL * sv[0]))
-    condition = float(sv[0] / sv[-1]) if r == len(cols) and not zero else np.inf
-    null = Vt[r:].T
-    involved = np.linalg.norm(null, axis=1) > NULL_TOL if null.size else np.zeros(len(cols), bool)
-    groups = tuple(tuple(int(cols[i]) for i in g) for g in _groups(null, involved))
-    x = Vt[:r].T @ ((U[:, :r].T @ yw) / sv[:r])
-    coef[cols] = x / norms[cols]
-    rss = float(np.sum((yw - B @ x) ** 2))
-    dof = n_rows - r
-    sigma2 = rss / dof if dof > 0 else np.nan
-    ok = cols[~involved]
-    keep = ~involved
-    cov_live = (Vt[:r].T / sv[:r] ** 2) @ Vt[:r] / np.outer(norms[cols], norms[cols])
+    coef, rss = d.solve(y)
+    dof = d.dof
+    sigma2 = float(rss) / dof if dof > 0 and d.rank > 0 else np.nan
+    ok = np.flatnonzero(d.identifiable)
     estimate[ok] = coef[ok]
-    cov[np.ix_(ok, ok)] = sigma2 * cov_live[np.ix_(keep, keep)]
+    cov[np.ix_(ok, ok)] = sigma2 * d.cov_factor[np.ix_(ok, ok)]
     residuals = y - np.einsum("smp,p->sm", A, coef)
-    return LinearFit(estimate, cov, coef, r, condition, dof, sigma2, zero, groups, residuals)
+    return LinearFit(estimate, cov, coef, d.rank, d.condition, dof, sigma2, d.zero_columns,
+                     d.dependent_groups, residuals)

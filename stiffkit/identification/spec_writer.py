@@ -3,9 +3,17 @@
 The output is a copy of the robot's spec — materials, joints (with bearings), links, tip and
 closures — where every identified joint stiffness replaces the spec's value. Link multipliers
 ``μ_l`` (``links=True``) become a material per link with ``E/μ_l`` and ``G/μ_l`` (a beam's
-compliance is inversely proportional to E and G, Poisson's ratio is kept); bearing multipliers
+compliance is inversely proportional to E and G, Poisson's ratio is kept); a link given as a
+6x6 matrix gets its compliance times ``μ_l`` (its stiffness divided by it); bearing multipliers
 divide the bearing's ``tilt``, ``radial`` and ``axial`` stiffness. Values that were not
 identified, or were estimated ``≤ 0``, keep the spec's value and say so in a comment.
+
+The ``[uncertainty]`` section (:mod:`stiffkit.uncertainty.spec_section`) holds the covariance
+of the identified parameters as they sit in the written spec: joint compliances ``c = 1/k`` as
+fitted, and multipliers relative to the written values (``μ/μ̂``, nominal 1, so their
+covariance is divided by ``μ̂`` on each side), with the noise the fit estimated and its degrees
+of freedom. Parameters not identified are left out of it (the spec's value carries no stated
+uncertainty) and named in a comment.
 """
 
 from __future__ import annotations
@@ -19,7 +27,7 @@ from ..robot import Robot
 from ..spec import LinkSpec
 from .result import IdentificationResult
 
-__all__ = ["identified_spec_toml"]
+__all__ = ["identified_spec_toml", "uncertainty_table"]
 
 
 def _key(name: str) -> str:
@@ -31,7 +39,9 @@ def _key(name: str) -> str:
 def _value(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
-    if isinstance(v, (int, float, np.floating)):
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
         v = float(v)
         if math.isinf(v):
             return "inf" if v > 0 else "-inf"
@@ -100,6 +110,65 @@ def _link_material(link: LinkSpec, result: IdentificationResult) -> Material | N
     return Material(f"{mat.name}_identified_{link.name}", mat.E / mu, mat.G / mu, mat.density)
 
 
+def uncertainty_table(result: IdentificationResult, *, source: str | None = None
+                      ) -> tuple[dict, list[str]]:
+    """The ``[uncertainty]`` table of the written spec (module docstring) and the parameters
+    left out of it."""
+    keep = [i for i, n in enumerate(result.parameter_names) if _usable(result, n)]
+    left = [n for n in result.parameter_names if not _usable(result, n)]
+    n_joints = len(result.joint_names)
+    scale = np.array([1.0 if i < n_joints else 1.0 / result.estimate[i] for i in keep])
+    cov = np.asarray(result.covariance)[np.ix_(keep, keep)] * np.outer(scale, scale)
+    table: dict = {"parameters": [result.parameter_names[i] for i in keep],
+                   "covariance": (0.5 * (cov + cov.T)).tolist()}
+    if np.isfinite(result.noise_std):
+        table["noise_std"] = float(result.noise_std)
+        if result.noise_relative > 0:
+            table["noise_relative"] = float(result.noise_relative)
+    if np.isfinite(result.noise_std_rotation):
+        table["noise_std_rotation"] = float(result.noise_std_rotation)
+    if result.dof > 0:
+        table["dof"] = int(result.dof)
+    table["source"] = (f"identified by stiffkit from {int(result.used.sum())} samples"
+                       + (f" ({source})" if source else "") + f", frame {result.frame!r}, "
+                       f"{result.components}, weighting {result.weighting}")
+    return table, left
+
+
+def _uncertainty_lines(result: IdentificationResult, source: str | None) -> list[str]:
+    table, left = uncertainty_table(result, source=source)
+    if not table["parameters"]:
+        return ["# [uncertainty] not written: no parameter was identified", ""]
+    lines = ["# Covariance of the identified parameters: joint compliances c = 1/k [rad/(N·m) "
+             "or m/N],", "# multipliers [-] relative to this file (1 = as written).",
+             "[uncertainty]"]
+    lines.append(f"parameters = {_value(table.pop('parameters'))}")
+    rows = table.pop("covariance")
+    lines.append("covariance = [")
+    lines += [f"  {_value(r)}," for r in rows]
+    lines.append("]")
+    units = {"noise_std": "   # m: std of one measured displacement component",
+             "noise_relative": "   # -: noise std grows by this times |δp|",
+             "noise_std_rotation": "   # rad", "dof": "   # residual degrees of freedom"}
+    lines += [f"{k} = {_value(v)}{units.get(k, '')}" for k, v in table.items()]
+    if left:
+        lines.append(f"# no uncertainty for {', '.join(left)} (not identified)")
+    lines.append("")
+    return lines
+
+
+def _matrix_table(link: LinkSpec, result: IdentificationResult) -> dict | None:
+    name = f"matrix {link.name}"
+    if link.matrix is None or name not in result.parameter_names or not _usable(result, name):
+        return None
+    mu = float(result.estimate[result.parameter_names.index(name)])
+    table = link.matrix.to_dict()
+    kind = link.matrix.kind
+    table[kind] = (np.asarray(link.matrix.matrix) * (mu if kind == "compliance" else 1 / mu)
+                   ).tolist()
+    return table
+
+
 def identified_spec_toml(robot: Robot, result: IdentificationResult, *,
                          source: str | None = None) -> str:
     """TOML text: the robot's spec with the identified values (see the module docstring).
@@ -144,6 +213,12 @@ def identified_spec_toml(robot: Robot, result: IdentificationResult, *,
     lines += _joint_lines(robot, result)
     for name, link in links.items():
         table = link.to_dict()
+        matrix = _matrix_table(link, result)
+        if matrix is not None:
+            table["matrix"] = matrix
+            mu = result.estimate[result.parameter_names.index(f"matrix {name}")]
+            lines.append(f"# link compliance multiplier identified: {mu:.6g} (the matrix's "
+                         "compliance times it)")
         if name in link_materials:
             table["material"] = link_materials[name]
             mu = result.estimate[result.parameter_names.index(f"link {name}")]
@@ -156,5 +231,6 @@ def identified_spec_toml(robot: Robot, result: IdentificationResult, *,
         lines.append("[[closures]]")
         lines += [f"{k} = {_value(v)}" for k, v in closure.to_dict().items()]
         lines.append("")
+    lines += _uncertainty_lines(result, source)
     return "\n".join(lines)
 

@@ -58,6 +58,8 @@ def add_map_parsers(subparsers) -> None:
     s.add_argument("--no-resume", action="store_true",
                    help="start over instead of resuming an interrupted map (overwrites FILE)")
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
+    s.add_argument("--uncertainty", action="store_true",
+                   help="add k_min_std and deflection_std from the spec's [uncertainty]")
     s.set_defaults(func=map_command)
 
     p = subparsers.add_parser("map-plot", help="figures of a stiffness map (PNG)")
@@ -91,7 +93,7 @@ def map_command(args) -> int:
             robot, sampler, frame=args.frame, method=args.method, wrench=wrench,
             payload=args.payload, workers=args.workers, scheduler=args.scheduler,
             chunk_size=args.chunk_size, progress=not args.no_progress, out=args.out,
-            resume=not args.no_resume,
+            resume=not args.no_resume, uncertainty=args.uncertainty,
         )
     except KeyboardInterrupt:
         print(f"stiffkit: interrupted; finished chunks are kept in {args.out}.parts — run the "

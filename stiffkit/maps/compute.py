@@ -65,11 +65,15 @@ class MapKernel:
     wrench : ndarray (6,) or None
         Total external wrench ``[f; m]`` [N, N·m] at ``frame``'s origin with world axes
         (``LOCAL_WORLD_ALIGNED``), payload weight included; None gives no deflection.
+    uncertainty : bool
+        Also the standard deviations of the deflection and of ``k_min`` from the spec's
+        ``[uncertainty]`` (:mod:`stiffkit.uncertainty.maps`).
     """
 
     method: str
     frame: str
     wrench: np.ndarray | None = None
+    uncertainty: bool = False
 
     def __post_init__(self) -> None:
         if self.wrench is not None:
@@ -327,6 +331,14 @@ def compute_block(robot: Robot, q: np.ndarray, kernel: MapKernel) -> dict[str, n
     out.update(scalar_indices(C))
     if kernel.wrench is not None:
         out["deflection"] = C @ kernel.wrench
+    if kernel.uncertainty:
+        from ..uncertainty.maps import sample_uncertainty
+
+        def group_sum(els):
+            return _add_elements(np.zeros((n, 6, 6)), els, joint_ids, g)
+
+        out.update(sample_uncertainty(robot, kernel.method, kernel.frame, g.J, C, kernel.wrench,
+                                      group_sum))
     return out
 
 

@@ -12,6 +12,9 @@ variable      dims                      meaning
 ``k_min`` ...  (sample,)                :func:`stiffkit.indices.scalar_indices` (units in
                                         :data:`stiffkit.indices.INDEX_UNITS`)
 ``deflection`` (sample, component)      ``δx = C w`` [m, rad] when a wrench or payload is given
+``k_min_std`` (sample,)                 with ``uncertainty=True``: std of ``k_min`` [N/m]
+``deflection_std`` (sample, component)  with ``uncertainty=True`` and a wrench: std of ``δx``
+                                        [m, rad] (:mod:`stiffkit.uncertainty.maps`)
 ============  ========================  ===========================================================
 
 ``row``, ``col`` and ``component`` run over ``x, y, z, rx, ry, rz`` ([linear; angular]);
@@ -83,7 +86,8 @@ def _q_units(robot) -> tuple[str, str]:
     return ", ".join(names), unit
 
 
-def variable_schema(robot, *, deflection: bool) -> dict[str, tuple[tuple[str, ...], dict]]:
+def variable_schema(robot, *, deflection: bool, uncertainty: bool = False
+                    ) -> dict[str, tuple[tuple[str, ...], dict]]:
     """Name → (dims, attributes) of every variable of a map of ``robot``, in file order."""
     names, q_unit = _q_units(robot)
     schema: dict[str, tuple[tuple[str, ...], dict]] = {
@@ -105,6 +109,16 @@ def variable_schema(robot, *, deflection: bool) -> dict[str, tuple[tuple[str, ..
                                 {"units": "m, m, m, rad, rad, rad",
                                  "long_name": "compliant displacement C w at the frame origin, "
                                               "world axes", "component_names": COMPONENTS})
+    if uncertainty:
+        from ..uncertainty.maps import VARIABLES
+
+        units, meaning = VARIABLES["k_min_std"]
+        schema["k_min_std"] = (("sample",), {"units": units, "long_name": meaning})
+        if deflection:
+            units, meaning = VARIABLES["deflection_std"]
+            schema["deflection_std"] = (("sample", "component"),
+                                        {"units": units, "long_name": meaning,
+                                         "component_names": COMPONENTS})
     return schema
 
 

@@ -142,6 +142,8 @@ def _attributes(robot, recipe, sampler, kernel, wrench, payload) -> dict:
         "payload": payload, "sampler": sampler.fingerprint(robot), "n": sampler.n,
         "stiffkit": __version__, "pinocchio": pin.__version__,
     }
+    if kernel.uncertainty:
+        request["uncertainty"] = True
     text = json.dumps(request, sort_keys=True)
     attrs["map_sha256"] = hashlib.sha256(text.encode()).hexdigest()
     return attrs_for_netcdf(attrs)
@@ -173,6 +175,7 @@ def stiffness_map(
     progress: bool = True,
     out=None,
     resume: bool = True,
+    uncertainty: bool = False,
 ):
     r"""Compliance, stiffness indices and deflection of ``frame`` over many configurations.
 
@@ -220,6 +223,10 @@ def stiffness_map(
         With ``out``: reuse the chunks already in ``<out>.parts/`` from an interrupted run of
         the same request, and return ``out`` as it is when it already holds this very map.
         False starts over (and overwrites ``out``).
+    uncertainty : bool
+        Add ``k_min_std`` [N/m] and, with a wrench or payload, ``deflection_std`` [m, rad]: the
+        standard deviations from the spec's ``[uncertainty]`` (the identified covariance;
+        :mod:`stiffkit.uncertainty.maps`).
 
     Returns
     -------
@@ -257,10 +264,15 @@ def stiffness_map(
         raise InputError(f"workers must be a positive integer, got {workers!r}")
     workers = int(workers)
     sampler = as_sampler(configurations, robot)
-    kernel = MapKernel(method, frame, _total_wrench(wrench, payload))
+    if uncertainty:
+        from ..uncertainty.parameters import ComplianceParameters
+
+        ComplianceParameters.of(robot)  # SpecMissing before any work
+    kernel = MapKernel(method, frame, _total_wrench(wrench, payload), bool(uncertainty))
     recipe = RobotRecipe.from_robot(robot)
     attrs = _attributes(robot, recipe, sampler, kernel, wrench, payload)
-    schema = variable_schema(robot, deflection=kernel.wrench is not None)
+    schema = variable_schema(robot, deflection=kernel.wrench is not None,
+                             uncertainty=kernel.uncertainty)
     schema.update(sampler.extra_variables(robot))
     n = sampler.n
 

@@ -48,6 +48,8 @@ def spec_document(spec: StiffnessSpec) -> dict[str, Any]:
         doc["tip"] = {"frame": spec.tip}
     if spec.closures:
         doc["closures"] = [c.to_dict() for c in spec.closures]
+    if spec.uncertainty is not None:
+        doc["uncertainty"] = spec.uncertainty.to_dict()
     return doc
 
 
