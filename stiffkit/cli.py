@@ -77,6 +77,7 @@ def _info(args) -> int:
             "links": sorted(spec.links),
             "closures": len(spec.closures),
             "missing_joints": [j.name for j in robot.joints if np.isnan(k[j.idx_v])],
+            "uncertainty": _uncertainty_info(robot),
         },
     }
     if args.json:
@@ -110,7 +111,17 @@ def _info(args) -> int:
         print(f"  spec: {spec.source or 'in memory'}; {len(spec.joints)} joints, "
               f"{len(spec.links)} links, {len(spec.closures)} closures"
               + (f"; no stiffness for {', '.join(missing)}" if missing else ""))
+        from .uncertainty.report import uncertainty_lines
+
+        for line in uncertainty_lines(robot):
+            print("  " + line)
     return 0
+
+
+def _uncertainty_info(robot):
+    from .uncertainty.report import uncertainty_info
+
+    return uncertainty_info(robot)
 
 
 # ---------------------------------------------------------------------------------- spec
@@ -156,13 +167,14 @@ def _stiffness(args) -> int:
     with limit_warnings_hidden(hinted):
         if args.wrench is not None or args.gravity:
             d = api.deflection(robot, q, wrench, gravity=args.gravity, loaded=args.loaded,
-                               **kwargs)
+                               uncertainty=args.uncertainty, **kwargs)
             result, out = d.result, d.to_dict()
             if args.loaded:
                 out["loaded"] = result.details["equilibrium"].to_dict()
         else:
             d = None
-            result = api.cartesian_stiffness(robot, q, **kwargs)
+            result = api.cartesian_stiffness(robot, q, uncertainty=args.uncertainty,
+                                             **kwargs)
             out = result.to_dict()
         if "mesh" in result.details:
             out["mesh"] = result.details["mesh"]
@@ -212,6 +224,12 @@ def _stiffness(args) -> int:
         units = ["m", "m", "m", "rad", "rad", "rad"]
         print("  " + "  ".join(f"{lab} = {v:.6g} {u}"
                                for lab, v, u in zip(_LABELS, d.displacement, units, strict=True)))
+    if d is not None and hasattr(d, "displacement_covariance"):
+        print(d.summary())
+    elif hasattr(result, "compliance_std"):
+        print(f"std of C ({result.propagation.describe()})")
+        print("\n".join(_matrix_table(result.compliance_std, ["m", "m", "m", "rad", "rad",
+                                                               "rad"])))
     if loads is not None:
         print("wrench each component carries (its frame) and its part of the deflection:")
         print(loads.table())
@@ -296,6 +314,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="method msa: frame elements per beam span (FEA-style meshing)")
     s.add_argument("--budget", action="store_true",
                    help="share of each joint, bearing and link in the compliance (and deflection)")
+    s.add_argument("--uncertainty", action="store_true",
+                   help="carry the spec's [uncertainty] to C and the deflection (std, 95 %% "
+                        "confidence and prediction intervals)")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.set_defaults(func=_stiffness)
 

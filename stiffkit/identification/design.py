@@ -15,6 +15,9 @@ A candidate experiment is one configuration ``q`` and one wrench ``w`` at the me
     minimise the condition number of the stacked observation matrix with columns scaled to unit
     norm (the number :func:`stiffkit.identify_joint_stiffness` reports): the D-optimal start,
     then exchange passes on the condition number.
+``criterion="I"`` (I-optimal)
+    minimise the predicted deflection variance averaged over a region of interest
+    (``region=``; :mod:`.ioptimal`): the D-optimal start, then exchange passes on it.
 
 Both use the information matrix with columns scaled once by the RMS column norms over all
 candidates, so the regularisation ``δ`` treats every unknown alike.
@@ -52,7 +55,7 @@ from .solve import RANK_RTOL, scaled_singular_values
 __all__ = ["ExperimentPlan", "plan_experiment", "axis_loads", "probe_loads",
            "default_probe_force", "PlanWarning", "CRITERIA"]
 
-CRITERIA = ("D", "condition")
+CRITERIA = ("D", "condition", "I")
 _MAX_PASSES = 20
 #: Default probe force: this fraction of the robot's weight (about a serial arm's payload).
 PROBE_WEIGHT_FRACTION = 0.2
@@ -349,6 +352,7 @@ def _exchange(info, chosen: list[int], score) -> list[int]:
 def plan_experiment(
     robot: Robot, *, candidates=200, choose: int = 12, loads=None, criterion: str = "D",
     seed: int | None = 0, frame: str | None = None, components: str = "translation",
+    region=None, region_wrench=None, prior=None, noise_std=None,
 ) -> ExperimentPlan:
     r"""Choose configurations and loads that make the joint stiffness identification well posed.
 
@@ -374,6 +378,11 @@ def plan_experiment(
         The frame whose displacement will be measured (default: the tip frame).
     components : {"translation", "full"}
         What will be measured.
+    region, region_wrench, prior, noise_std
+        ``criterion="I"`` only (:mod:`.ioptimal`): configurations (N, nv) of the region of
+        interest, the working wrenches there (default: the loads, one per direction), the
+        :class:`IdentificationResult` of measurements already made, and the noise per component
+        [m] (default: the prior's).
 
     Notes
     -----
@@ -417,6 +426,12 @@ def plan_experiment(
     chosen = _exchange(info, chosen, lambda M: -_logdet(M + delta * np.eye(robot.nv)))
     if criterion == "condition":
         chosen = _exchange(info, chosen, _cond)
+    if criterion == "I":
+        from .ioptimal import i_optimal_exchange
+
+        chosen = i_optimal_exchange(robot, info, chosen, scale, delta, region=region,
+                                    region_wrench=region_wrench, loads=w, frame=frame,
+                                    rows=rows, prior=prior, noise_std=noise_std)
     chosen = sorted(chosen)
     k_idx, l_idx = np.divmod(np.array(chosen), len(w))
     stacked = A[chosen].reshape(-1, robot.nv)

@@ -24,7 +24,8 @@ from .observation import observation_matrix
 from .result import IdentificationResult
 from .solve import LinearFit, solve_weighted
 
-__all__ = ["identify_joint_stiffness", "ROBUST_QUANTILE", "ROBUST_MAX_ROUNDS"]
+__all__ = ["identify_joint_stiffness", "deflection_weights", "ROBUST_QUANTILE",
+           "ROBUST_MAX_ROUNDS"]
 
 #: Robust mode drops a sample when ``‖r_s‖² / σ̂²`` exceeds this quantile of χ²(m).
 ROBUST_QUANTILE = 0.999
@@ -193,22 +194,31 @@ def identify_joint_stiffness(
     return result
 
 
-def _deflection_weighted(robot, measurements, *, frame, components, robust, links, confidence):
-    """The ``weights="deflection"`` fit (see :func:`identify_joint_stiffness`)."""
+def deflection_weights(robot, measurements, *, frame=None, components="translation",
+                       robust=False, links=False, confidence=0.95):
+    """The weights (S,) of ``weights="deflection"``, the variance model ``(a, b)`` and the
+    unweighted fit they come from (:mod:`.noise`); dropped samples get weight 0."""
     if components != "translation":
         raise InputError("weights='deflection' models the noise of measured translations: use "
                          "components='translation'")
     first = identify_joint_stiffness(robot, measurements, frame=frame, components=components,
                                      robust=robust, links=links, confidence=confidence)
-    observed = measurements.observed(components)
-    norm = predicted_norm(np.asarray(first.residuals), observed)
+    norm = predicted_norm(np.asarray(first.residuals), measurements.observed(components))
     used = np.asarray(first.used)
     a, b = variance_model(np.asarray(first.residuals)[used], norm[used])
-    w = np.where(used, 1.0 / (a + b * norm**2), 0.0)
+    return np.where(used, 1.0 / (a + b * norm**2), 0.0), (a, b), first
+
+
+def _deflection_weighted(robot, measurements, *, frame, components, robust, links, confidence):
+    """The ``weights="deflection"`` fit (see :func:`identify_joint_stiffness`)."""
+    w, (a, b), first = deflection_weights(robot, measurements, frame=frame,
+                                          components=components, robust=robust, links=links,
+                                          confidence=confidence)
     res = identify_joint_stiffness(robot, measurements, frame=frame, components=components,
                                    weights=w, links=links, confidence=confidence)
     s = res.sigma
     norms = np.asarray(res.residual_norm)
+    used = np.asarray(first.used)
     return replace(res, used=used, dropped=first.dropped, dropped_labels=first.dropped_labels,
                    dropped_rows=first.dropped_rows, rounds=first.rounds,
                    residual_rms=float(np.sqrt(np.mean(norms[used] ** 2))),
