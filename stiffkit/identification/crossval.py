@@ -98,7 +98,13 @@ def cross_validate_arrays(A: np.ndarray, Y: np.ndarray, sqrt_w, fold: np.ndarray
     Y = np.asarray(Y, dtype=float)
     names = tuple(names) if names is not None else tuple(f"θ{i}" for i in range(P))
     labels = tuple(labels) if labels is not None else tuple(str(i) for i in range(S))
-    weights: Callable = sqrt_w if callable(sqrt_w) else (lambda train, w=np.asarray(sqrt_w): w)
+    if callable(sqrt_w):
+        weights: Callable = sqrt_w
+    else:
+        fixed = np.asarray(sqrt_w, dtype=float)
+
+        def weights(train):
+            return fixed
     full = decompose(A, weights(np.ones(S, bool)))
     lead = Y.shape[:-2]
     predicted = np.full(lead + (S, m), np.nan)
@@ -293,7 +299,7 @@ def cross_validate(
             coef, _ = d.solve(y[train])
             res = y - np.einsum("smp,p->sm", A, coef)
             norm = predicted_norm(res, y)
-            a, b = variance_model(res[train], norm[train])
+            a, b = variance_model(res[train], norm[train], d.hat_diagonal.reshape(-1, m))
             return np.repeat(np.sqrt(1.0 / (a + b * norm**2))[:, None], m, axis=1)
     else:
         sqrt_w = _sqrt_weights(weights, S, m)

@@ -276,7 +276,7 @@ def residual_diagnostics(
     live = (sw > 0).reshape(-1)
     bp = breusch_pagan(e[live], np.repeat(norm**2, m)[live])
     grows = bp[1] < SIGNIFICANCE and bp[2] > 0
-    model = variance_model(residuals, norm)
+    model = variance_model(residuals, norm, h.reshape(S, m))
     weighted = None
     if grows and components == "translation" and weights is None:
         weighted = identify_joint_stiffness(robot, measurements, frame=frame,

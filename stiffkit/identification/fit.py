@@ -22,7 +22,7 @@ from .measurements import MeasurementError, Measurements, read_measurements
 from .noise import predicted_norm, variance_model
 from .observation import observation_matrix
 from .result import IdentificationResult
-from .solve import LinearFit, solve_weighted
+from .solve import LinearFit, decompose, solve_weighted
 
 __all__ = ["identify_joint_stiffness", "deflection_weights", "ROBUST_QUANTILE",
            "ROBUST_MAX_ROUNDS"]
@@ -205,7 +205,11 @@ def deflection_weights(robot, measurements, *, frame=None, components="translati
                                      robust=robust, links=links, confidence=confidence)
     norm = predicted_norm(np.asarray(first.residuals), measurements.observed(components))
     used = np.asarray(first.used)
-    a, b = variance_model(np.asarray(first.residuals)[used], norm[used])
+    obs = observation_matrix(robot, measurements.subset(used), frame=first.frame,
+                             components=components, links=links)
+    lev = decompose(obs.matrix, np.ones(obs.observed.shape)).hat_diagonal.reshape(
+        obs.observed.shape)
+    a, b = variance_model(np.asarray(first.residuals)[used], norm[used], lev)
     return np.where(used, 1.0 / (a + b * norm**2), 0.0), (a, b), first
 
 

@@ -216,8 +216,8 @@ def decompose(A: np.ndarray, sqrt_w: np.ndarray) -> WeightedDesign:
     null = Vt[r:].T
     involved = np.linalg.norm(null, axis=1) > NULL_TOL if null.size else np.zeros(len(cols), bool)
     groups = tuple(tuple(int(cols[i]) for i in g) for g in _groups(null, involved))
-    cov[np.ix_(cols, cols)] = ((Vt[:r].T / sv[:r] ** 2) @ Vt[:r]
-                               / np.outer(norms[cols], norms[cols]))
+    live_cov = (Vt[:r].T / sv[:r] ** 2) @ Vt[:r] / np.outer(norms[cols], norms[cols])
+    cov[np.ix_(cols, cols)] = 0.5 * (live_cov + live_cov.T)
     identifiable = np.zeros(P, dtype=bool)
     identifiable[cols[~involved]] = True
     return WeightedDesign(sqrt_w, cols, norms, U, sv, Vt, r, condition, n_rows, zero, groups,

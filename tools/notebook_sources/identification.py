@@ -106,4 +106,189 @@ print("relative std error, 43 measured:        ",
 print("\nCSV template (first lines):")
 print("\n".join(plan.csv_template().splitlines()[:3]))
 """),
+("md", r"""
+## How well does the fit predict poses it has not seen? Leave-one-out
+
+The residual above is in-sample: every sample helped fit the compliances it is compared with.
+Leave-one-out refits the six compliances 43 times, each time without one sample, and predicts
+that sample. Its **out-of-sample error** is what a user of the identified model should expect
+at a new pose, and the **coverage** says whether the nominal 95 % prediction intervals (the
+compliances' uncertainty plus the measurement noise the fit estimates, Student t with the fit's
+degrees of freedom) are honest on held-out data. `stiffkit identify ... --cv loo --json` gives
+the same numbers under the key `cv`.
+"""),
+("code", r"""
+from stiffkit.identification.crossval import cross_validate
+
+cv = cross_validate(robot, meas)              # folds="loo"; folds=5 for 5-fold
+print(cv.table())
+print(f"in-sample mean error {plain.mean_error * 1e3:.4f} mm; out-of-sample mean "
+      f"{cv.mean_error * 1e3:.4f} mm, median {cv.median_error * 1e3:.4f} mm, "
+      f"max {cv.max_error * 1e3:.4f} mm; coverage {100 * cv.coverage:.1f} %")
+loo_mean_mm, loo_cov = round(cv.mean_error * 1e3, 3), round(100 * cv.coverage, 1)
+assert (loo_mean_mm, loo_cov) == (0.331, 93.8)
+assert round(plain.mean_error * 1e3, 3) == 0.309 and cv.mean_error > plain.mean_error
+assert len(meas) * 3 == 129 and round(plain.sigma * 1e3, 2) == 0.22
+assert [cv.labels[i] for i in np.argsort(-cv.errors)[:3]] == ["16", "10", "23"]
+"""),
+("md", r"""
+**Reading the numbers.** Out of sample the model misses by 0.331 mm on average, a little more
+than in-sample (0.309 mm): with 129 equations for 6 unknowns the fit barely over-fits. The 95 %
+prediction intervals hold 93.8 % of the held-out components, close to nominal: the noise the
+fit estimates ($\hat\sigma$ ≈ 0.22 mm per component) absorbs the model error (link bending,
+the parallelogram) as if it were noise, so the *prediction* intervals are about right on poses
+like the measured ones. The three samples with the largest errors (16, 10, 23) come back below
+as the most influential.
+
+## Residual diagnostics
+
+Residuals against the predicted deflection and against the load each joint carries; leverage
+and Cook's distance (how far the estimate moves when a whole sample is deleted); the
+Breusch–Pagan test (Koenker's form) for noise that grows with the deflection.
+"""),
+("code", r"""
+from stiffkit.identification.diagnostics import residual_diagnostics
+
+diag = residual_diagnostics(robot, meas)
+print(diag.table())
+fig = diag.plot()
+assert diag.most_influential == ("23", "10", "16") and not diag.influential
+assert round(diag.bp_pvalue, 3) == 0.044 and diag.noise_grows
+assert round(diag.sample_cooks_distance.max(), 2) == 0.52 and round(diag.cooks_threshold, 2) == 0.90
+assert plain.dof == 123
+"""),
+("md", r"""
+No sample is influential by Cook's rule (the largest, sample 23, has $D = 0.52$ below the
+median of $F(6, 123)$, 0.90). The Breusch–Pagan p-value, 0.044, is just below 0.05: weak
+evidence that the scatter grows with the deflection, so the weighted fit is offered — noise
+variance $a + b\,\|\widehat{\delta p}\|^2$ fitted to the residuals, then weights
+$1/(a + b\,\|\widehat{\delta p}_s\|^2)$ (`weights="deflection"`, `stiffkit identify --weighted`).
+It changes the stiffness by less than its standard errors and does not predict held-out samples
+better here:
+"""),
+("code", r"""
+weighted = diag.weighted
+cv_w = cross_validate(robot, meas, weights="deflection")
+print(f"{'joint':<6}{'plain':>12}{'weighted':>12}{'change / std error':>20}")
+for j, name in enumerate(robot.joint_names):
+    change = (weighted.stiffness[j] - plain.stiffness[j]) / plain.stiffness_std_error[j]
+    print(f"{name:<6}{plain.stiffness[j]:>12.4g}{weighted.stiffness[j]:>12.4g}{change:>20.2f}")
+    assert abs(change) < 1
+print(f"leave-one-out: plain {cv.mean_error * 1e3:.4f} mm, weighted {cv_w.mean_error * 1e3:.4f} mm"
+      f" (coverage {100 * cv_w.coverage:.1f} %)")
+assert cv_w.mean_error > cv.mean_error
+"""),
+("md", r"""
+## The identified spec carries its covariance; predictions carry their band
+
+`stiffkit identify ... -o SPEC.toml` (or `identified_spec_toml`) writes the covariance of the
+identified compliances, the noise and the degrees of freedom into an `[uncertainty]` section;
+`load_robot` reads it and `deflection(..., uncertainty=True)` returns the covariance of the
+displacement with confidence intervals (where is the true deflection?) and prediction intervals
+(where will a new measurement fall?), level stated. The deflection is linear in the
+compliances, so the delta method is exact; Monte Carlo (seeded, 100,000 draws) agrees.
+"""),
+("code", r"""
+from stiffkit.identification import identified_spec_toml
+from stiffkit.uncertainty import identified_robot, propagate_function
+
+text = identified_spec_toml(robot, plain, source="fanuc_r2000ic.measurements.csv")
+print("\n".join(text.splitlines()[-14:-4]))
+ident = identified_robot(robot, plain)          # the same spec, parsed back
+q0, w0 = meas.q[0], np.array([0.0, 0.0, -1000.0, 0.0, 0.0, 0.0])
+d = stiffkit.deflection(ident, q0, w0, uncertainty=True)
+print(d.summary())
+params = ident.spec.uncertainty
+S = d.propagation.sensitivity                     # ∂δx/∂c (6, 6)
+nominal = 1.0 / ident.joint_stiffness
+mc = propagate_function(lambda c: (c - nominal) @ S.T + d.displacement, nominal,
+                        params.covariance, method="monte carlo", samples=100_000, seed=1,
+                        vectorised=True, positive=np.zeros(6, bool))
+print("std [mm], delta method:", np.round(d.displacement_std[:3] * 1e3, 4),
+      " Monte Carlo:", np.round(mc.std[:3] * 1e3, 4))
+assert np.all(np.abs(mc.covariance - d.displacement_covariance) <= 4 * mc.covariance_error + 1e-30)
+"""),
+("md", r"""
+The magnitude $\|\delta p\|$ is not linear in the compliances: Monte Carlo gives its band (the
+draws through the exact linear map), the first-order delta method its check.
+"""),
+("code", r"""
+def magnitude(c):
+    return np.linalg.norm(((c - nominal) @ S.T + d.displacement)[:, :3], axis=1)[:, None]
+
+mag = propagate_function(magnitude, nominal, params.covariance, method="monte carlo",
+                         samples=100_000, seed=2, vectorised=True, positive=np.zeros(6, bool))
+from stiffkit.uncertainty import quantile
+z = quantile(0.95, params.dof)
+print(f"|δp| = {mag.value[0] * 1e3:.3f} ± {z * mag.std[0] * 1e3:.3f} mm (95 %, {mag.describe()}; "
+      f"delta method ± {z * np.sqrt(mag.delta_covariance[0, 0]) * 1e3:.3f} mm)")
+"""),
+("md", r"""
+Loaded mode (the nonlinear equilibrium under the dead load) is not linear in the compliances:
+it is sampled, one solve per draw, with the delta method as the check.
+"""),
+("code", r"""
+dl = stiffkit.deflection(ident, q0, w0, method="vjm", loaded=True,
+                         uncertainty=dict(samples=200, seed=3))
+print(dl.propagation.describe())
+print("std [mm], Monte Carlo:", np.round(dl.displacement_std[:3] * 1e3, 4),
+      " delta check:", np.round(np.sqrt(np.diag(dl.propagation.delta_covariance)[:3]) * 1e3, 4))
+lin = propagate_function(lambda c: (c - nominal) @ S.T + d.displacement, nominal,
+                         params.covariance, method="monte carlo", samples=200, seed=3,
+                         vectorised=True)     # the same 200 draws, through the linear model
+gap = float(np.max(np.abs(dl.displacement_std[:3] / lin.std[:3] - 1)))
+print("the same draws, linear model:", np.round(lin.std[:3] * 1e3, 4),
+      f"(largest difference {100 * gap:.2f} %)")
+assert gap < 0.02
+assert round(100 * plain.compliance_std_error[5] / plain.compliance[5]) == 48
+"""),
+("md", r"""
+With 200 draws a Monte Carlo standard deviation carries about 5 % sampling error
+($1/\sqrt{2N}$), which is the gap to the delta check; the same draws pushed through the linear
+model give the loaded-mode standard deviations to within 2 %: at 1 kN the nonlinearity of the
+equilibrium does not matter for the band. (Draws with a non-positive compliance — J6's standard
+error is 48 % of its value — are redrawn, as no spring is negative.)
+"""),
+("md", r"""
+## The band across the workspace
+
+`stiffness_map(..., uncertainty=True)` adds the standard deviation of the deflection (exact) and
+of $k_{min}$ (first order) to every sample.
+"""),
+("code", r"""
+from stiffkit.maps import SobolSampler, stiffness_map
+
+ds = stiffness_map(ident, SobolSampler(2048, seed=1), wrench=w0, uncertainty=True,
+                   progress=False)
+rel_k = ds.k_min_std.values / ds.k_min.values
+dz = ds.deflection_std.values[:, 2] / np.abs(ds.deflection.values[:, 2])
+print(f"std of k_min / k_min: median {100 * np.median(rel_k):.1f} %, 95th percentile "
+      f"{100 * np.percentile(rel_k, 95):.1f} %")
+print(f"std of δz / |δz| under 1 kN down: median {100 * np.median(dz):.1f} %")
+import matplotlib.pyplot as plt
+fig, ax = plt.subplots(figsize=(5, 3.2))
+ax.hist(100 * rel_k, bins=40)
+ax.set_xlabel("std of k_min / k_min [%]")
+ax.set_ylabel("samples")
+ax.set_title("FANUC R-2000iC, identified joints, 2048 Sobol poses")
+fig.tight_layout()
+"""),
+("md", r"""
+## Designing the next experiment for prediction
+
+D-optimal plans shrink the compliances' confidence ellipsoid; I-optimal plans shrink the band
+where the robot will work. With the current fit as prior, both plans of 12 measurements are
+compared at a region of interest (here: 10 poses around the first measured ones), under the
+plan's ±1000 N loads:
+"""),
+("code", r"""
+from stiffkit.identification.ioptimal import compare_plans
+
+rng = np.random.default_rng(3)
+region = meas.q[:10] + rng.normal(0.0, 0.05, (10, 6))
+comparison = compare_plans(robot, region=region, prior=plain, candidates=200, choose=12,
+                           loads=1000.0, seed=0)
+print(comparison.table())
+assert comparison.rms("I") <= comparison.rms("D") < comparison.rms("prior")
+"""),
 ]
