@@ -444,3 +444,38 @@ def test_uncertain_results_are_results(planar_unc):
     assert not d.displacement_covariance.flags.writeable
     plain = stiffkit.deflection(planar_unc, (0.7, -1.1), [1, 0, 0, 0, 0, 0])
     np.testing.assert_array_equal(d.displacement, plain.displacement)
+
+
+def test_msa_is_sampled_and_its_delta_check_equals_vjm(planar):
+    """Method msa goes by Monte Carlo (draws and seed stated); on a serial chain msa equals vjm,
+    so its delta-method check (central differences through rebuilt robots) equals vjm's exact
+    basis covariance of the compliance entries."""
+    cov = np.diag([1e-8, 4e-8, 0.01, 0.04])
+    robot = planar_with(planar, covariance_toml(["joint1", "joint2", "link link1",
+                                                 "link link2"], cov))
+    q = (0.4, 1.1)
+    msa = stiffkit.cartesian_stiffness(robot, q, method="msa", uncertainty=dict(samples=30))
+    vjm = stiffkit.cartesian_stiffness(robot, q, method="vjm", uncertainty=True)
+    assert msa.propagation.method == "monte carlo" and msa.propagation.samples == 30
+    exact = vjm.compliance_covariance.reshape(36, 36)
+    np.testing.assert_allclose(msa.propagation.delta_covariance, exact, rtol=1e-6,
+                               atol=1e-8 * np.abs(exact).max())
+
+
+def test_cli_map_uncertainty(tmp_path, planar_unc):
+    """stiffkit map --uncertainty writes k_min_std (and deflection_std with a wrench)."""
+    pytest.importorskip("xarray")
+    from stiffkit.cli import main
+    from stiffkit.maps import load_map
+    spec = tmp_path / "p.toml"
+    spec.write_text("[joints.joint1]\nstiffness = 1000.0\nstiffness_std = 50.0\n"
+                    "[joints.joint2]\nstiffness = 1000.0\n[tip]\nframe = \"tip\"\n")
+    out = tmp_path / "m.nc"
+    assert main(["map", "planar_2r", "--spec", str(spec), "--samples", "16", "--wrench", "1,1,0,0,0,0",
+                 "--out", str(out), "--no-progress", "--uncertainty"]) == 0
+    ds = load_map(out)
+    try:
+        assert ds.deflection_std.shape == (16, 6) and ds.deflection_std.attrs["units"]
+        assert np.all(ds.deflection_std.values[:, :2] > 0)
+    finally:
+        ds.close()

@@ -24,14 +24,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from .._arrays import readonly as _readonly
 from ..errors import InputError
 from ..robot import Robot
-from .measurements import Measurements, read_measurements
+from .measurements import as_measurements
 from .noise import predicted_norm, variance_model
 from .observation import observation_matrix
 from .solve import decompose
@@ -278,11 +277,7 @@ def cross_validate(
     from .fit import _sqrt_weights
 
     level = check_level(level)
-    if isinstance(measurements, (str, Path)):
-        measurements = read_measurements(measurements, robot)
-    if not isinstance(measurements, Measurements):
-        raise InputError("measurements must be Measurements or a CSV path, got "
-                         f"{type(measurements).__name__}")
+    measurements = as_measurements(measurements, robot)
     frame = robot.tip_frame if frame is None else frame
     obs = observation_matrix(robot, measurements, frame=frame, components=components,
                              links=links)

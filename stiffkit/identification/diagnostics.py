@@ -36,7 +36,7 @@ from ..errors import InputError
 from ..frames import LOCAL_WORLD_ALIGNED
 from ..robot import Robot
 from ..state import KinematicState
-from .measurements import Measurements, read_measurements
+from .measurements import as_measurements
 from .noise import predicted_norm, variance_model
 from .observation import observation_matrix
 from .result import IdentificationResult
@@ -239,11 +239,7 @@ def residual_diagnostics(
 
     from .fit import _sqrt_weights, deflection_weights, identify_joint_stiffness
 
-    if isinstance(measurements, (str, Path)):
-        measurements = read_measurements(measurements, robot)
-    if not isinstance(measurements, Measurements):
-        raise InputError("measurements must be Measurements or a CSV path, got "
-                         f"{type(measurements).__name__}")
+    measurements = as_measurements(measurements, robot)
     frame = robot.tip_frame if frame is None else frame
     result = identify_joint_stiffness(robot, measurements, frame=frame, components=components,
                                       weights=weights, links=links, confidence=confidence)

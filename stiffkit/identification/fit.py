@@ -12,13 +12,12 @@ Student-t intervals on ``c``, inverted for ``k``.
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError
 from ..robot import Robot
-from .measurements import MeasurementError, Measurements, read_measurements
+from .measurements import MeasurementError, as_measurements
 from .noise import predicted_norm, variance_model
 from .observation import observation_matrix
 from .result import IdentificationResult
@@ -146,13 +145,7 @@ def identify_joint_stiffness(
     InputError
         Invalid options.
     """
-    if isinstance(measurements, (str, Path)):
-        measurements = read_measurements(measurements, robot)
-    if not isinstance(measurements, Measurements):
-        raise InputError(
-            "measurements must be Measurements (stiffkit.identification.read_measurements) or "
-            f"a CSV path, got {type(measurements).__name__}"
-        )
+    measurements = as_measurements(measurements, robot)
     if isinstance(confidence, bool) or not (0.0 < float(confidence) < 1.0):
         raise InputError(f"confidence must be in (0, 1), got {confidence!r}")
     if isinstance(weights, str) and weights == "deflection":

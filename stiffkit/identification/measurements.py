@@ -37,6 +37,7 @@ __all__ = [
     "MeasurementError",
     "Measurements",
     "read_measurements",
+    "as_measurements",
     "measurements_template",
     "WRENCH_COLUMNS",
     "DISPLACEMENT_COLUMNS",
@@ -282,6 +283,19 @@ def read_measurements(path: str | Path, robot: Robot) -> Measurements:
         rows.append(line_no)
     return Measurements(robot.joint_names, np.array(q), np.array(wrench), np.array(disp),
                         np.array(rot) if has_rot else None, tuple(labels), tuple(rows), where)
+
+
+def as_measurements(measurements, robot: Robot) -> Measurements:
+    """``measurements`` as :class:`Measurements`: a path is read with
+    :func:`read_measurements`; anything else is an :class:`InputError`."""
+    if isinstance(measurements, (str, Path)):
+        measurements = read_measurements(measurements, robot)
+    if not isinstance(measurements, Measurements):
+        raise InputError(
+            "measurements must be Measurements (stiffkit.identification.read_measurements) or "
+            f"a CSV path, got {type(measurements).__name__}"
+        )
+    return measurements
 
 
 def measurements_template(joint_names, q, wrench, *, rotation: bool = False,
