@@ -400,9 +400,13 @@ def test_map_std_equals_single_calls_and_k_min_monte_carlo(planar):
             <= 4 * mc.covariance_error[0, 0]
         np.testing.assert_allclose(ds.k_min_std.values[s] ** 2, mc.delta_covariance[0, 0],
                                    rtol=1e-4)  # the derivative against central differences
-    # joints only: C_tt of the planar arm is singular, k_min = 0 by the map's convention
+    # joints only: C_tt of the planar arm is singular (z rigid), k_min = 1/λ_max stays finite
+    # and so does its std: the first-order formula against central differences of k_min
     dj = stiffness_map(robot, q, method="joints", uncertainty=True, progress=False)
-    assert np.all(dj.k_min.values == 0) and np.isnan(dj.k_min_std.values).all()
+    fd = propagate(robot, lambda r: 1.0 / np.linalg.eigvalsh(
+        stiffkit.cartesian_stiffness(r, q[1]).compliance[:3, :3]).max())
+    np.testing.assert_allclose(dj.k_min.values[1], fd.value[0], rtol=1e-12)
+    np.testing.assert_allclose(dj.k_min_std.values[1], fd.std[0], rtol=1e-4)
 
 
 def test_map_k_min_std_against_monte_carlo():
@@ -471,8 +475,8 @@ def test_cli_map_uncertainty(tmp_path, planar_unc):
     spec.write_text("[joints.joint1]\nstiffness = 1000.0\nstiffness_std = 50.0\n"
                     "[joints.joint2]\nstiffness = 1000.0\n[tip]\nframe = \"tip\"\n")
     out = tmp_path / "m.nc"
-    assert main(["map", "planar_2r", "--spec", str(spec), "--samples", "16", "--wrench", "1,1,0,0,0,0",
-                 "--out", str(out), "--no-progress", "--uncertainty"]) == 0
+    assert main(["map", "planar_2r", "--spec", str(spec), "--samples", "16", "--wrench",
+                 "1,1,0,0,0,0", "--out", str(out), "--no-progress", "--uncertainty"]) == 0
     ds = load_map(out)
     try:
         assert ds.deflection_std.shape == (16, 6) and ds.deflection_std.attrs["units"]

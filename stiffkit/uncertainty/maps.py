@@ -11,8 +11,8 @@ multiplier, at the frame's origin with world axes. Then
   eigenvector ``v``, so :math:`\partial k_{min}/\partial\theta_p = -v^T B_{p,tt} v /
   \lambda_{max}^2` and the variance is :math:`g^T \Sigma_\theta g` — the delta method, first
   order (``k_min`` is not linear in θ; tests/test_uncertainty.py checks it against Monte
-  Carlo). NaN where the map reports ``k_min = 0`` (a singular translational block) or the
-  largest eigenvalue is repeated (no derivative).
+  Carlo). NaN where the translational block is rigid (``k_min = inf``) or its largest
+  eigenvalue is repeated (no derivative).
 """
 
 from __future__ import annotations
@@ -60,7 +60,7 @@ def k_min_sensitivity(C: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndar
     Ctt = C[:, :3, :3]
     lam, V = np.linalg.eigh(0.5 * (Ctt + np.swapaxes(Ctt, -1, -2)))
     top, v = lam[:, 2], V[:, :, 2]
-    ok = (top > 0) & (lam[:, 0] > 1e-12 * top) & (lam[:, 2] - lam[:, 1] > _REPEATED * top)
+    ok = (top > 0) & (lam[:, 2] - lam[:, 1] > _REPEATED * top)
     quad = np.einsum("ni,npij,nj->np", v, B[:, :, :3, :3], v)
     with np.errstate(divide="ignore", invalid="ignore"):
         g = -quad / np.where(ok, top, 1.0)[:, None] ** 2
