@@ -483,3 +483,21 @@ def test_cli_map_uncertainty(tmp_path, planar_unc):
         assert np.all(ds.deflection_std.values[:, :2] > 0)
     finally:
         ds.close()
+
+
+def test_local_reference_frame_rotates_the_covariance(fanuc_identified):
+    """Cov in LOCAL = T Cov_world Tᵀ with T = diag(Rᵀ, Rᵀ), R the tool frame's rotation
+    (stiffkit.frames); the wrench is rotated the same way (w_local = T w_world)."""
+    robot, meas, res, ident = fanuc_identified
+    q, w = meas.q[3], meas.wrench[3]
+    R = stiffkit.KinematicState(ident, q).frame_placement("tool").rotation
+    T = np.kron(np.eye(2), R.T)
+    world = stiffkit.deflection(ident, q, w, uncertainty=True)
+    local = stiffkit.deflection(ident, q, T @ w, reference_frame="LOCAL", uncertainty=True)
+    expect = T @ world.displacement_covariance @ T.T
+    np.testing.assert_allclose(local.displacement_covariance, expect, rtol=1e-9,
+                               atol=1e-12 * np.abs(expect).max())
+    T36 = np.kron(T, T)
+    expect_c = T36 @ world.compliance_covariance.reshape(36, 36) @ T36.T
+    np.testing.assert_allclose(local.compliance_covariance.reshape(36, 36), expect_c,
+                               rtol=1e-9, atol=1e-12 * np.abs(expect_c).max())
