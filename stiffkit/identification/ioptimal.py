@@ -57,9 +57,15 @@ def _region_wrench(region_wrench, loads: np.ndarray) -> np.ndarray:
     return w
 
 
-def _region_rows(robot, region, region_wrench, loads, frame, rows) -> np.ndarray:
-    from .design import _blocks
+def _blocks(robot, q, wrench, frame, rows) -> np.ndarray:
+    """Observation rows (K, L, rows, nv) of configurations ``q`` under ``wrench`` (L, 6)."""
+    from .design import _blocks as blocks
+    from .design import _jacobians
 
+    return blocks(_jacobians(robot, q, frame), wrench, rows)
+
+
+def _region_rows(robot, region, region_wrench, loads, frame, rows) -> np.ndarray:
     q = region_configurations(robot, region)
     w = _region_wrench(region_wrench, loads)
     return _blocks(robot, q, w, frame, rows)  # (N, L, rows, nv)
@@ -127,7 +133,6 @@ def prediction_band(robot: Robot, q, wrench, *, region, region_wrench=None, prio
     none: the prior alone): the ``level`` confidence half-width of the predicted deflection
     under ``region_wrench``, RMS over the loads and components (module docstring)."""
     from ..uncertainty.intervals import quantile
-    from .design import _blocks
     from .observation import _check_components
 
     rows = _check_components(components)
