@@ -369,6 +369,20 @@ register_objective("surge", lambda direction="axis", **_: Ratio(Compliance(direc
                                                                 EffectiveMass(direction)))
 
 
+def _bound(base: str):
+    """``<base>_ucb`` / ``k_min_lcb``: the 95 % confidence bound of ``base`` from the spec's
+    ``[uncertainty]`` (:class:`stiffkit.uncertainty.task.ConfidenceBound`)."""
+    def factory(**options):
+        from ..uncertainty.task import ConfidenceBound
+
+        return ConfidenceBound(OBJECTIVES[base](**options))
+    return factory
+
+
+for _base, _kind in (("compliance", "ucb"), ("deflection", "ucb"), ("k_min", "lcb")):
+    register_objective(f"{_base}_{_kind}", _bound(_base))
+
+
 def make_objective(objective, **options) -> Objective:
     """An :class:`Objective` from an objective, a registered name or a callable."""
     if isinstance(objective, Objective):

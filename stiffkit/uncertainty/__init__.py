@@ -8,7 +8,10 @@
 - :mod:`.cartesian`: ``uncertainty=`` of :func:`stiffkit.deflection` and
   :func:`stiffkit.cartesian_stiffness` (:class:`UncertainDeflection`, :class:`UncertainStiffness`);
 - :mod:`.intervals`: confidence and prediction intervals with the level stated;
-- :mod:`.maps`: the standard deviation of the deflection and of ``k_min`` per map sample.
+- :mod:`.maps`: the standard deviation of the deflection and of ``k_min`` per map sample;
+- :mod:`.task`: a confidence-bound posture objective (``ConfidenceBound``; the names
+  ``compliance_ucb``, ``deflection_ucb``, ``k_min_lcb``) and the band along a path
+  (``path_band``).
 """
 
 from .intervals import check_level, interval, quantile

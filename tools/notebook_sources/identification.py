@@ -291,4 +291,36 @@ comparison = compare_plans(robot, region=region, prior=plain, candidates=200, ch
 print(comparison.table())
 assert comparison.rms("I") <= comparison.rms("D") < comparison.rms("prior")
 """),
+("md", r"""
+## Postures and paths: optimise the bound, see the band
+
+The task-space tools take the identified spec as well: `deflection_ucb` (or
+`ConfidenceBound(objective)`) minimises the one-sided 95 % upper confidence bound of the
+deflection over the free rotation about the drill axis instead of its mean, and `path_band`
+gives the band along a planned path (Monte Carlo through the exact linear map, the delta
+method as its check).
+"""),
+("code", r"""
+from stiffkit.task import Deflection as DeflectionObjective, PathData, optimize_posture, plan_path, pose_of
+from stiffkit.uncertainty.task import ConfidenceBound, path_band
+
+taught = np.radians([10, 20, -10, 30, -40, 20])
+load = np.array([200.0, 100.0, -400.0, 0.0, 0.0, 0.0])
+target = pose_of(ident, taught)
+mean_best = optimize_posture(ident, target, free_axis="z", objective=DeflectionObjective(load),
+                             reference=taught)
+ucb_best = optimize_posture(ident, target, free_axis="z",
+                            objective=ConfidenceBound(DeflectionObjective(load)), reference=taught)
+print(f"mean-optimal: |δp| {mean_best.value * 1e3:.4f} mm at φ = {np.degrees(mean_best.free_angle):.1f}°; "
+      f"bound-optimal: 95 % bound {ucb_best.value * 1e3:.4f} mm at φ = {np.degrees(ucb_best.free_angle):.1f}°")
+n = 15
+T0 = target
+line = PathData(T0[:3, 3] + np.linspace(0, 1, n)[:, None] * np.array([0.0, 0.3, 0.0]),
+                np.tile(T0[:3, 2], (n, 1)), None, np.tile(load, (n, 1)))
+path = plan_path(ident, line, objective="deflection_ucb")
+band = path_band(ident, path, samples=4000, seed=0)
+print(f"band of |δp| along the path: ±{1e3 * np.mean(np.diff(band.magnitude_interval, axis=1)) / 2:.3f} mm "
+      f"(Monte Carlo std {1e3 * band.magnitude_std.mean():.4f} mm, delta method {1e3 * band.magnitude_delta_std.mean():.4f} mm)")
+ax = band.plot()
+"""),
 ]
