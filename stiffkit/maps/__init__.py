@@ -24,7 +24,17 @@ matplotlib for the plots with ``pip install "stiffkit[plot]"``.
 """
 
 from .driver import stiffness_map
-from .errors import IncompleteMap, MapError, MapMismatch, NotAMap, UnknownIndex
+from .errors import (
+    DiskFull,
+    IncompleteMap,
+    MapError,
+    MapLocked,
+    MapMismatch,
+    NotAMap,
+    NoWorkers,
+    NoWorkerWarning,
+    UnknownIndex,
+)
 from .files import load_map, save_map
 from .plots import plot_grid_slice, plot_index_histograms, plot_map, plot_positions
 from .samplers import ArraySampler, GridSampler, Sampler, SobolSampler, UniformSampler
@@ -51,4 +61,8 @@ __all__ = [
     "IncompleteMap",
     "MapMismatch",
     "UnknownIndex",
+    "MapLocked",
+    "DiskFull",
+    "NoWorkers",
+    "NoWorkerWarning",
 ]

@@ -2,19 +2,53 @@
 
 :func:`add_map_parsers` adds both subcommands to the ``stiffkit`` parser; their handlers return
 an exit code and raise :class:`~stiffkit.errors.StiffkitError` subclasses for the main loop to
-print. An interrupted ``stiffkit map`` (Ctrl-C) keeps its finished chunks; the same command
-resumes it.
+print. An interrupted ``stiffkit map`` (Ctrl-C, or SIGTERM from a job scheduler or ``kill``)
+keeps its finished chunks, says so and exits with 130 (Ctrl-C) or 143 (SIGTERM); the same
+command resumes it.
 """
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
+from contextlib import contextmanager
 from pathlib import Path
 
 from .._cli_args import number_list
 from ..errors import InputError
 
-__all__ = ["add_map_parsers", "map_command", "map_plot_command"]
+__all__ = ["add_map_parsers", "map_command", "map_plot_command", "Terminated"]
+
+_EPILOG = ("An interrupted map (Ctrl-C or SIGTERM) keeps its finished chunks in FILE.parts and "
+           "exits with code 130 (Ctrl-C) or 143 (SIGTERM); the same command resumes it. A full "
+           "disk stops it with exit code 2, finished chunks kept. FILE.lock marks a running "
+           "map: a second map on the same FILE is refused.")
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where Ctrl-C raises KeyboardInterrupt (so a map stops the same way)."""
+
+
+@contextmanager
+def _signals_like_ctrl_c():
+    """Inside the block SIGTERM raises :class:`Terminated` (a second one ends the process at
+    once) and a file-size limit is an error, not a kill (SIGXFSZ ignored)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def terminated(signum, frame):
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        raise Terminated
+
+    old = signal.signal(signal.SIGTERM, terminated)
+    if hasattr(signal, "SIGXFSZ"):
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
 
 
 def _ints(text: str, what: str) -> list[int]:
@@ -32,7 +66,8 @@ def add_map_parsers(subparsers) -> None:
     s = subparsers.add_parser(
         "map", help="stiffness map over the workspace (NetCDF .nc or Zarr .zarr)",
         description="Compliance, stiffness indices and deflection at many configurations, "
-        "saved chunk by chunk (an interrupted map resumes with the same command).")
+        "saved chunk by chunk (an interrupted map resumes with the same command).",
+        epilog=_EPILOG)
     s.add_argument("robot", metavar="ROBOT",
                    help="URDF file, bundled model name or example-robot-data name")
     s.add_argument("--spec", metavar="FILE", help="stiffness spec (TOML)")
@@ -89,21 +124,34 @@ def map_command(args) -> int:
         sampler = SobolSampler(args.samples, seed=args.seed)
     wrench = None if args.wrench is None else number_list(args.wrench, "--wrench")
     try:
-        ds = stiffness_map(
-            robot, sampler, frame=args.frame, method=args.method, wrench=wrench,
-            payload=args.payload, workers=args.workers, scheduler=args.scheduler,
-            chunk_size=args.chunk_size, progress=not args.no_progress, out=args.out,
-            resume=not args.no_resume, uncertainty=args.uncertainty,
-        )
-    except KeyboardInterrupt:
-        print(f"stiffkit: interrupted; finished chunks are kept in {args.out}.parts — run the "
-              "same command again to resume", file=sys.stderr)
-        return 130
+        with _signals_like_ctrl_c():
+            ds = stiffness_map(
+                robot, sampler, frame=args.frame, method=args.method, wrench=wrench,
+                payload=args.payload, workers=args.workers, scheduler=args.scheduler,
+                chunk_size=args.chunk_size, progress=not args.no_progress, out=args.out,
+                resume=not args.no_resume, uncertainty=args.uncertainty,
+            )
+    except KeyboardInterrupt as exc:
+        return _interrupted(args.out, exc)
     n = ds.sizes["sample"]
     ds.close()
     print(f"wrote {args.out}: {n} samples of {robot.name} ({args.method}), frame "
           f"{ds.attrs['frame']}", file=sys.stderr)
     return 0
+
+
+def _interrupted(out: str, exc: KeyboardInterrupt) -> int:
+    """The one line of an interrupted map; returns its exit code (130 Ctrl-C, 143 SIGTERM)."""
+    from .files import map_path
+    from .parts import PartStore
+
+    how, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("Ctrl-C", 130)
+    done, total = PartStore(map_path(out)).progress()
+    kept = (f"{done} of {total} chunks are finished and kept in {out}.parts" if total
+            else "no chunk was finished")
+    print(f"stiffkit: interrupted ({how}); {kept} — run the same command again to resume "
+          f"(exit code {code})", file=sys.stderr)
+    return code
 
 
 def map_plot_command(args) -> int:

@@ -14,6 +14,7 @@ import json
 import math
 import os
 from collections.abc import Generator, Iterator
+from pathlib import Path
 
 import numpy as np
 
@@ -24,7 +25,9 @@ from ..robot import Robot
 from ..state import as_wrench
 from .compute import METHODS, MapKernel
 from .dataset import FORMAT_VERSION, _dim_sizes, attrs_for_netcdf, build_dataset, variable_schema
-from .files import check_out, load_map, map_path
+from .errors import DiskFull, NoWorkers
+from .files import _resume_hint, check_out, load_map, map_path
+from .lock import OutputLock
 from .parallel import ChunkTask, run_dask, run_processes, run_serial
 from .parts import PartStore
 from .progress import Progress
@@ -274,17 +277,38 @@ def stiffness_map(
     schema = variable_schema(robot, deflection=kernel.wrench is not None,
                              uncertainty=kernel.uncertainty)
     schema.update(sampler.extra_variables(robot))
-    n = sampler.n
 
-    store, recorded = None, None
-    if out is not None:
-        out = map_path(out)
-        if not out.parent.is_dir():
-            raise InputError(f"the folder of out={str(out)!r} does not exist")
+    job = dict(robot=robot, sampler=sampler, kernel=kernel, recipe=recipe, attrs=attrs,
+               schema=schema, chunk_size=chunk_size, workers=workers, scheduler=scheduler,
+               progress=progress)
+    if out is None:
+        return _run(store=None, **job)
+    out = map_path(out)
+    if not out.parent.is_dir():
+        raise InputError(f"the folder of out={str(out)!r} does not exist")
+    # absolute before any work goes out: workers may run in another directory
+    out = Path(os.path.abspath(out))
+    with OutputLock(out):  # MapLocked, naming the PID, while another run writes out
         if check_out(out, attrs["map_sha256"], resume=resume) == "load":
             PartStore(out).remove()
             return load_map(out)
         store = PartStore(out)
+        try:
+            return _run(store=store, resume=resume, **job)
+        except (DiskFull, NoWorkers) as exc:
+            done, total = store.progress()
+            kept = (f"{done} of {total} chunks are finished and kept in {str(store.dir)!r}"
+                    if total else "no chunk was computed yet")
+            raise type(exc)(f"{exc}; {kept}; {_resume_hint(out)}") from None
+
+
+def _run(*, robot, sampler, kernel, recipe, attrs, schema, store, chunk_size, workers,
+         scheduler, progress, resume: bool = True):
+    """Cut the samples into chunks, run those not finished yet (saving each to ``store``
+    when there is one), and assemble the map."""
+    n = sampler.n
+    recorded = None
+    if store is not None:
         old = store.request() if resume else None
         if old is not None and old.get("map_sha256") == attrs["map_sha256"]:
             recorded = old.get("chunk_size")
@@ -295,11 +319,11 @@ def stiffness_map(
     done: set[int] = set()
     if store is not None:
         request = {"map_sha256": attrs["map_sha256"], "n_samples": n, "chunk_size": size,
-                   "n_chunks": len(chunks), "out": str(out)}
+                   "n_chunks": len(chunks), "out": str(store.out)}
         done = store.prepare(request, layout, resume=resume)
     todo = [c for c in chunks if c[0] not in done]
     bar = Progress(n, initial=sum(c[2] - c[1] for c in chunks if c[0] in done),
-                   enabled=progress, desc=f"map {robot.name} ({method})")
+                   enabled=progress, desc=f"map {robot.name} ({kernel.method})")
     runner = _runner(_tasks(todo, recipe, kernel, sampler, store), len(todo), workers,
                      scheduler)
     try:

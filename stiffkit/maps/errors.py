@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from ..errors import InputError, StiffkitError
 
-__all__ = ["MapError", "NotAMap", "IncompleteMap", "UnknownIndex", "MapMismatch"]
+__all__ = ["MapError", "NotAMap", "IncompleteMap", "UnknownIndex", "MapMismatch", "MapLocked",
+           "DiskFull", "NoWorkers", "NoWorkerWarning"]
 
 
 class MapError(StiffkitError):
@@ -30,3 +31,26 @@ class MapMismatch(MapError):
 
 class UnknownIndex(MapError, InputError):
     """An index name that the map does not hold; the message lists the valid names."""
+
+
+class MapLocked(MapError):
+    """Another process is writing the same map (``out``); ``pid`` is its process id (or None)."""
+
+    def __init__(self, message: str, *, pid: int | None = None):
+        super().__init__(message)
+        self.pid = pid
+
+
+class DiskFull(MapError):
+    """The disk (or a file-size limit) ran out while a map was written; the chunks finished
+    before are kept in ``<out>.parts/`` and the same call resumes once there is room."""
+
+
+class NoWorkers(MapError):
+    """A Dask cluster had no worker for longer than the map waits for one; the chunks finished
+    before are kept in ``<out>.parts/``."""
+
+
+class NoWorkerWarning(UserWarning):
+    """A Dask cluster has no worker left; the map waits
+    :data:`stiffkit.maps.parallel.NO_WORKER_WAIT` seconds for one to join."""

@@ -3,13 +3,21 @@
 A map is written under a temporary name, its ``complete`` attribute is set last, and it is
 renamed into place, so ``out`` is either a whole map or absent. :func:`load_map` refuses files
 that are not stiffkit maps or are incomplete, with a message that says how to resume.
+
+A full disk (``ENOSPC``, a quota, or a file-size limit: ``EFBIG``) raises :class:`DiskFull`
+naming the file. HDF5 fails badly when a write runs out of room (its C error stack on stderr,
+and h5py may crash when it frees the half-written file), so a NetCDF map reserves its whole
+size with ``posix_fallocate`` before HDF5 writes any data: the disk runs out in that one
+Python call, or not at all.
 """
 
 from __future__ import annotations
 
+import errno
 import os
 import shutil
 from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -17,10 +25,15 @@ import numpy as np
 from .._optional import require
 from ..errors import InputError, MissingExtra
 from .dataset import FORMAT_VERSION, SUFFIXES
-from .errors import IncompleteMap, MapError, MapMismatch, NotAMap
+from .errors import DiskFull, IncompleteMap, MapError, MapMismatch, NotAMap
 
 __all__ = ["map_path", "parts_dir", "write_map", "save_map", "load_map", "check_out",
-           "create_zarr_store", "write_zarr_region", "finish_zarr_store", "replace"]
+           "create_zarr_store", "write_zarr_region", "finish_zarr_store", "replace",
+           "no_space", "remove_on_error"]
+
+#: errno values that mean "no room to write": a full disk, a quota, a file-size limit.
+NO_SPACE_ERRNOS = frozenset(e for e in (errno.ENOSPC, errno.EFBIG, getattr(errno, "EDQUOT", None))
+                            if e is not None)
 
 
 # ------------------------------------------------------------------------------ paths
@@ -47,6 +60,33 @@ def _remove(path: Path) -> None:
         path.unlink()
 
 
+@contextmanager
+def no_space(path):
+    """Turn an ``OSError`` that means "no room" (:data:`NO_SPACE_ERRNOS`) into
+    :class:`DiskFull` naming ``path``; other errors pass unchanged."""
+    try:
+        yield
+    except OSError as exc:
+        if exc.errno not in NO_SPACE_ERRNOS:
+            raise
+        why = os.strerror(exc.errno)
+        raise DiskFull(f"no space left writing {str(path)!r} ({why})") from None
+
+
+@contextmanager
+def remove_on_error(tmp: Path):
+    """Remove the temporary file ``tmp`` when the block fails (a half-written file takes the
+    room a full disk needs back)."""
+    try:
+        yield
+    except BaseException:
+        try:
+            _remove(tmp)
+        except OSError:
+            pass
+        raise
+
+
 def _is_zarr_store(path: Path) -> bool:
     return path.is_dir() and any((path / n).exists() for n in ("zarr.json", ".zgroup", ".zattrs"))
 
@@ -56,11 +96,42 @@ def _rows(arrays: dict[str, np.ndarray]) -> int:
     return len(next(iter(arrays.values())))
 
 
+def netcdf_size_bound(schema, dims, attrs, n: int, chunk_rows: int) -> int:
+    """An upper bound of the size [bytes] of a NetCDF map: its float64 data plus HDF5's
+    metadata (measured here: about 55 KiB, plus 60-400 bytes per variable and chunk, plus the
+    attributes; the bound allows 1 MiB, 1 KiB per variable and chunk, four times the
+    attributes' text)."""
+    data = sum(8 * n * int(np.prod([dims[d] for d in vdims[1:]], dtype=np.int64))
+               for vdims, _ in schema.values())
+    chunks = len(schema) * -(-n // max(1, min(chunk_rows, n)))
+    text = sum(len(str(v)) for v in attrs.values()) + sum(
+        len(str(v)) for _, vattrs in schema.values() for v in vattrs.values())
+    return int(data + 2**20 + 1024 * chunks + 4 * text)
+
+
+def _reserve(path: Path, size: int) -> None:
+    """Make ``path`` at least ``size`` bytes long with its blocks allocated (raises the
+    ``OSError`` of a full disk or a file-size limit here, in Python). HDF5 appends after its
+    own end of allocation and truncates the file to it on close, so the reserve is given back.
+    """
+    if not hasattr(os, "posix_fallocate"):  # pragma: no cover - macOS, Windows
+        return
+    fd = os.open(path, os.O_RDWR)
+    try:
+        os.posix_fallocate(fd, 0, size)
+    except OSError as exc:
+        if exc.errno in NO_SPACE_ERRNOS:
+            raise
+        # EINVAL/EOPNOTSUPP: a filesystem that cannot reserve; HDF5 then meets the disk itself
+    finally:
+        os.close(fd)
+
+
 def _write_netcdf(tmp: Path, schema, dims, attrs, n: int, chunk_rows: int,
                   blocks: Iterable[tuple[int, dict]]) -> None:
     h5netcdf = require("h5netcdf", needed_for="writing NetCDF maps")
     require("h5py", needed_for="writing NetCDF maps")
-    with h5netcdf.File(tmp, "w") as f:
+    with h5netcdf.File(tmp, "w") as f:  # the layout only: a few KiB
         f.dimensions = dict({"sample": n}, **{d: dims[d] for d in dims})
         for name, (vdims, vattrs) in schema.items():
             shape = (n,) + tuple(dims[d] for d in vdims[1:])
@@ -68,6 +139,8 @@ def _write_netcdf(tmp: Path, schema, dims, attrs, n: int, chunk_rows: int,
                                     chunks=(max(1, min(chunk_rows, n)),) + shape[1:])
             for k, v in vattrs.items():
                 var.attrs[k] = v
+    _reserve(tmp, netcdf_size_bound(schema, dims, attrs, n, chunk_rows))
+    with h5netcdf.File(tmp, "r+") as f:
         for start, arrays in blocks:
             stop = start + _rows(arrays)
             for name in schema:
@@ -153,9 +226,10 @@ def _write_raw_chunk(array_dir: Path, index: int, chunk_shape: tuple[int, ...],
     path = array_dir.joinpath("c", str(index), *(["0"] * (len(chunk_shape) - 1)))
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with open(tmp, "wb") as fh:
-        fh.write(memoryview(data).cast("B"))
-    os.replace(tmp, path)
+    with remove_on_error(tmp):
+        with open(tmp, "wb") as fh:
+            fh.write(memoryview(data).cast("B"))
+        os.replace(tmp, path)
 
 
 def write_zarr_region(path: Path, start: int, arrays: dict[str, np.ndarray],
@@ -218,14 +292,15 @@ def write_map(path: Path, schema, dims, attrs, n: int, chunk_rows: int,
         _remove(stale)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
-        if path.suffix.lower() == ".nc":
-            _write_netcdf(tmp, schema, dims, attrs, n, chunk_rows, blocks)
-        else:
-            create_zarr_store(tmp, schema, dims, attrs, n, chunk_rows)
-            for start, arrays in blocks:
-                write_zarr_region(tmp, start, arrays)
-            finish_zarr_store(tmp)
-        replace(tmp, path)
+        with no_space(path):
+            if path.suffix.lower() == ".nc":
+                _write_netcdf(tmp, schema, dims, attrs, n, chunk_rows, blocks)
+            else:
+                create_zarr_store(tmp, schema, dims, attrs, n, chunk_rows)
+                for start, arrays in blocks:
+                    write_zarr_region(tmp, start, arrays)
+                finish_zarr_store(tmp)
+            replace(tmp, path)
     finally:
         if tmp.exists():
             _remove(tmp)
@@ -236,6 +311,8 @@ def save_map(ds, path, *, chunk_rows: int = 10_000) -> Path:
     """Save a map (from :func:`stiffkit.maps.stiffness_map`) to ``.nc`` or ``.zarr``.
 
     The file is written under a temporary name and renamed, so it is complete or absent.
+    Raises :class:`MapLocked` while a :func:`stiffness_map` run writes ``path``, and
+    :class:`DiskFull` when the disk runs out (nothing is left behind).
     """
     path = map_path(path)
     if "stiffkit_map" not in ds.attrs:
@@ -250,7 +327,10 @@ def save_map(ds, path, *, chunk_rows: int = 10_000) -> Path:
             yield a, {name: np.asarray(part[name].values) for name in schema}
 
     attrs = {k: v for k, v in ds.attrs.items() if k != "complete"}
-    return write_map(path, schema, dims, attrs, n, chunk_rows, blocks())
+    from .lock import OutputLock
+
+    with OutputLock(path):  # not over a map that a stiffness_map run is writing
+        return write_map(path, schema, dims, attrs, n, chunk_rows, blocks())
 
 
 # ------------------------------------------------------------------------------ reading

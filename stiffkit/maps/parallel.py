@@ -8,12 +8,27 @@ and compute with the same kernel as the serial run, so every back-end gives the 
 
 The runners yield ``(index, arrays or None)`` as chunks finish, with at most a few chunks in
 flight per worker, so memory stays flat in the number of samples.
+
+Local worker processes never outlive the process that started them, however it ends (a
+SIGKILL included): on Linux the kernel kills them when it dies (``prctl(PR_SET_PDEATHSIG)``),
+and everywhere a watchdog thread ends them within a second once their parent is gone. They
+ignore Ctrl-C, which the terminal sends to the whole process group: the parent stops
+handing out chunks and lets the running ones finish and be saved.
+
+On a Dask cluster with no worker left the map warns (:class:`NoWorkerWarning`) that it waits
+:data:`NO_WORKER_WAIT` seconds for one to join, then stops with :class:`NoWorkers`; the chunks
+finished before are kept.
 """
 
 from __future__ import annotations
 
+import ctypes
 import itertools
 import os
+import signal
+import sys
+import threading
+import time
 import uuid
 import warnings
 from collections.abc import Generator, Iterable
@@ -25,12 +40,21 @@ import numpy as np
 from .._optional import require
 from ..errors import InputError, JointLimitWarning
 from .compute import MapKernel, compute_block
+from .errors import NoWorkers, NoWorkerWarning
 from .parts import ChunkSink
 from .recipe import RobotRecipe, robot_from_recipe
 from .samplers import Sampler
 
 __all__ = ["ChunkTask", "run_chunk", "run_serial", "run_processes", "run_dask", "dask_client",
-           "local_cluster"]
+           "local_cluster", "NO_WORKER_WAIT"]
+
+#: How long a map waits for a Dask worker to join when its cluster has none [s].
+NO_WORKER_WAIT = 120.0
+#: How often a Dask map looks for workers while no chunk finishes [s].
+WORKER_CHECK = 1.0
+#: How often a local worker process checks that its parent is alive [s].
+PARENT_CHECK = 1.0
+_PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 
 #: What a runner yields: ``(chunk index, arrays or None when the worker wrote them)``.
 Results = Generator[tuple[int, dict | None], None, None]
@@ -100,10 +124,38 @@ def run_serial(tasks: Iterable[ChunkTask]) -> Results:
         yield run_chunk(task)
 
 
+def _watch_parent(parent: int) -> None:
+    while os.getppid() == parent:
+        time.sleep(PARENT_CHECK)
+    os._exit(1)
+
+
+def _worker_init(parent: int) -> None:
+    """Initializer of every local worker process: end with the parent ``parent`` (the kernel's
+    parent-death signal on Linux, a watchdog thread everywhere), leave Ctrl-C and SIGTERM to
+    the parent's handling, and report a file-size limit as an error, not a kill."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler, inherited by fork
+    if hasattr(signal, "SIGXFSZ"):
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # EFBIG instead (Python's own default)
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL),
+                                                    0, 0, 0)
+        except (OSError, AttributeError):  # pragma: no cover - no prctl: the watchdog serves
+            pass
+    if os.getppid() != parent:  # the parent died before the signal was armed
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True,
+                     name="stiffkit-parent-watch").start()
+
+
 def run_processes(tasks: Iterable[ChunkTask], workers: int) -> Results:
-    """Chunks on ``workers`` local processes (``concurrent.futures.ProcessPoolExecutor``)."""
+    """Chunks on ``workers`` local processes (``concurrent.futures.ProcessPoolExecutor``) that
+    end with this process (see the module docstring)."""
     it = iter(tasks)
-    pool = ProcessPoolExecutor(max_workers=workers)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init,
+                               initargs=(os.getpid(),))
     pending: set = set()
     try:
         for task in itertools.islice(it, 2 * workers):
@@ -169,37 +221,68 @@ def dask_client(scheduler, workers: int):
     )
 
 
+class _WorkerWatch:
+    """Notices a Dask cluster without workers: warns once, then raises after a wait."""
+
+    def __init__(self, client):
+        self.client = client
+        self.since: float | None = None
+
+    def check(self) -> None:
+        if self.client.nthreads():
+            self.since = None
+            return
+        address = getattr(self.client.scheduler, "address", None) or "the scheduler"
+        now = time.monotonic()
+        if self.since is None:
+            self.since = now
+            warnings.warn(NoWorkerWarning(
+                f"the Dask cluster at {address} has no worker left; waiting up to "
+                f"{NO_WORKER_WAIT:g} s for one to join (finished chunks are kept)"),
+                stacklevel=2)
+        elif now - self.since >= NO_WORKER_WAIT:
+            raise NoWorkers(f"the Dask cluster at {address} has had no worker for "
+                            f"{NO_WORKER_WAIT:g} s, so the map stopped")
+
+
 def run_dask(tasks: Iterable[ChunkTask], scheduler, workers: int) -> Results:
-    """Chunks on a Dask cluster (see :func:`dask_client`)."""
+    """Chunks on a Dask cluster (see :func:`dask_client`); raises :class:`NoWorkers` when the
+    cluster has had no worker for :data:`NO_WORKER_WAIT` seconds (warning when it starts)."""
     distributed = require("distributed", needed_for="running maps on a Dask cluster")
     client, cluster = dask_client(scheduler, workers)
     owned = cluster is not None or not isinstance(scheduler, distributed.Client)
     tag = uuid.uuid4().hex[:8]
     it = iter(tasks)
-    queue = distributed.as_completed()
-    pending: list = []
+    pending: set = set()
+    watch = _WorkerWatch(client)
     try:
         slots = 2 * max(1, sum(client.nthreads().values()))
 
         def submit(task: ChunkTask) -> None:
-            fut = client.submit(run_chunk, task, key=f"stiffkit-map-{tag}-{task.index}",
-                                pure=False)
-            pending.append(fut)
-            queue.add(fut)
+            pending.add(client.submit(run_chunk, task, key=f"stiffkit-map-{tag}-{task.index}",
+                                      pure=False))
 
         for task in itertools.islice(it, slots):
             submit(task)
-        for fut in queue:
-            result = fut.result()
-            pending.remove(fut)
-            fut.release()
-            nxt = next(it, None)
-            if nxt is not None:
-                submit(nxt)
-            yield result
+        while pending:
+            try:
+                done, _ = distributed.wait(pending, timeout=WORKER_CHECK,
+                                           return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                watch.check()
+                continue
+            watch.since = None
+            for fut in done:
+                result = fut.result()
+                pending.discard(fut)
+                fut.release()
+                nxt = next(it, None)
+                if nxt is not None:
+                    submit(nxt)
+                yield result
     finally:
         if pending:
-            client.cancel(pending)
+            client.cancel(list(pending))
         if owned:
             client.close()
         if cluster is not None:

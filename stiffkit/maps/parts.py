@@ -19,12 +19,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import IncompleteMap, MapMismatch
+from .errors import IncompleteMap, MapError, MapMismatch
 from .files import (
     _resume_hint,
     create_zarr_store,
     finish_zarr_store,
+    no_space,
     parts_dir,
+    remove_on_error,
     replace,
     write_map,
     write_zarr_region,
@@ -53,11 +55,13 @@ class ChunkSink:
     token: str | None = None
 
     def write(self, arrays: dict[str, np.ndarray]) -> None:
-        if self.kind == "npz":
-            write_part(self.path, arrays)
-        else:
-            write_zarr_region(Path(self.path), self.start, arrays, self.token)
-            _atomic_write_text(Path(str(self.marker)), "")
+        """Save the chunk (raises :class:`DiskFull` naming the file when the disk is full)."""
+        with no_space(self.path):
+            if self.kind == "npz":
+                write_part(self.path, arrays)
+            else:
+                write_zarr_region(Path(self.path), self.start, arrays, self.token)
+                _atomic_write_text(Path(str(self.marker)), "")
 
 
 class PartStore:
@@ -135,12 +139,15 @@ class PartStore:
                 )
             for stale in self.dir.glob(".*.tmp"):
                 stale.unlink(missing_ok=True)  # left by a killed writer
+            self._token = old.get("token")
             return {i for i in self.done() if i < request["n_chunks"]}
-        self.dir.mkdir(parents=True)
-        if self.kind == "zarr":
-            create_zarr_store(self.store, *layout)
-        request = dict(request, token=uuid.uuid4().hex)
-        _atomic_write_text(self.dir / self.REQUEST, json.dumps(request, indent=1))
+        with no_space(self.dir):
+            self.dir.mkdir(parents=True)
+            if self.kind == "zarr":
+                create_zarr_store(self.store, *layout)
+            request = dict(request, token=uuid.uuid4().hex)
+            _atomic_write_text(self.dir / self.REQUEST, json.dumps(request, indent=1))
+        self._token = request["token"]
         return set()
 
     def read(self, index: int, names: Iterable[str], rows: int) -> dict[str, np.ndarray]:
@@ -161,11 +168,28 @@ class PartStore:
         return arrays
 
     def finish(self, layout: tuple, chunks: list[tuple[int, int, int]]) -> Path:
-        """Assemble ``out`` from the finished chunks and remove the folder."""
+        """Assemble ``out`` from the finished chunks and remove the folder.
+
+        Refuses (:class:`IncompleteMap`) when a chunk is missing, and (:class:`MapError`) when
+        the folder is no longer the one this run prepared: a map is never declared complete
+        over chunks this run did not see finished.
+        """
         schema, dims, attrs, n, chunk_rows = layout
+        token = (self.request() or {}).get("token")
+        if self._token is not None and token != self._token:
+            raise MapError(f"{str(self.dir)!r} was replaced while this map ran (another "
+                           "writer?); its chunks are not this run's, so the map was not "
+                           f"assembled; {_resume_hint(self.out)}")
+        missing = sorted({i for i, _, _ in chunks} - self.done())
+        if missing:
+            raise IncompleteMap(
+                f"{len(missing)} of {len(chunks)} chunks are missing from {str(self.dir)!r} "
+                f"(chunk {missing[0]} first), so the map was not assembled; "
+                f"{_resume_hint(self.out)}", done=len(chunks) - len(missing), total=len(chunks))
         if self.kind == "zarr":
-            finish_zarr_store(self.store)
-            replace(self.store, self.out)
+            with no_space(self.out):
+                finish_zarr_store(self.store)
+                replace(self.store, self.out)
         else:
             blocks = ((start, self.read(i, schema, stop - start)) for i, start, stop in chunks)
             write_map(self.out, schema, dims, attrs, n, chunk_rows, blocks)
@@ -179,14 +203,17 @@ class PartStore:
 
 def _atomic_write_text(path: Path, text: str) -> None:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
+    with remove_on_error(tmp):
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
 
 
 def write_part(path: str | os.PathLike, arrays: dict[str, np.ndarray]) -> None:
-    """Write one chunk's arrays to ``path`` (``.npz``) atomically: temp file, then rename."""
+    """Write one chunk's arrays to ``path`` (``.npz``) atomically: temp file, then rename
+    (the temp file is removed when the write fails)."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with open(tmp, "wb") as fh:
-        np.savez(fh, **arrays)  # type: ignore[arg-type]
-    os.replace(tmp, path)
+    with remove_on_error(tmp):
+        with open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)  # type: ignore[arg-type]
+        os.replace(tmp, path)

@@ -47,11 +47,17 @@ def _check_n(n: Any) -> int:
     return int(n)
 
 
+#: Largest seed: a map records its seed as a 64-bit integer attribute (NetCDF, Zarr).
+MAX_SEED = 2**63 - 1
+
+
 def _resolve_seed(seed: Any) -> int:
     if seed is None:  # draw one, and record it so the map can be reproduced
         return int(np.random.SeedSequence().generate_state(1)[0])
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or int(seed) < 0:
-        raise InputError(f"seed must be a non-negative integer or None, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) \
+            or not 0 <= int(seed) <= MAX_SEED:
+        raise InputError(f"seed must be an integer from 0 to 2**63 - 1 = {MAX_SEED} (the map "
+                         f"file records it as a 64-bit integer) or None, got {seed!r}")
     return int(seed)
 
 
