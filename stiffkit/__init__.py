@@ -8,6 +8,7 @@ and get Cartesian stiffness matrices and compliant displacements::
     r = stiffkit.cartesian_stiffness(robot, np.radians([90, -90]))
     d = stiffkit.deflection(robot, np.radians([90, -90]), [1, 0, 0, 0, 0, 0])
     d.displacement                                       # [m, rad] at "tip", world axes
+    ds = stiffkit.stiffness_map(robot, np.radians([[90, -90], [45, 30]]))  # needs [maps]
 
 Units are SI; 6-vectors are [linear; angular]; results say their frame and reference frame.
 """
@@ -100,4 +101,15 @@ __all__ = [
     "plan_experiment",
     "ExperimentPlan",
     "task",
+    "stiffness_map",
 ]
+
+
+def __getattr__(name: str):
+    """``stiffkit.stiffness_map`` (:func:`stiffkit.maps.stiffness_map`), imported on first use
+    so that ``import stiffkit`` stays light."""
+    if name == "stiffness_map":
+        from .maps import stiffness_map
+
+        return stiffness_map
+    raise AttributeError(f"module 'stiffkit' has no attribute {name!r}")

@@ -1,4 +1,5 @@
-"""Figures of a map: index histograms, tool positions coloured by an index, grid slices.
+"""Figures of a map: index histograms, the index binned over the workspace, tool positions
+coloured by an index, grid slices.
 
 matplotlib is imported on first use (``pip install "stiffkit[plot]"``). Each ``plot_*``
 function draws into the given Axes (a new figure if omitted) and returns what it drew into;
@@ -163,9 +164,14 @@ def plot_grid_slice(ds, index: str = "k_min", *, joints=None, at=None, ax=None,
 
 
 def plot_map(ds, index: str = "k_min", *, log: bool = True):
-    """One figure: the histogram of ``index``, the tool positions coloured by it and, for grid
-    maps, a 2-D slice (for task-space maps: the heatmap over the tool plane,
-    :func:`stiffkit.task.plots.plot_task_figure`). Returns the Figure."""
+    """One figure: the histogram of ``index``; its median and its minimum over the samples in
+    each bin of radius and height (or x and y for a planar map; see
+    :func:`stiffkit.maps.binned.plot_binned`), which show the inside of the workspace, not only
+    its outer shell, on one colour scale; and, for grid maps, a 2-D slice (for task-space
+    maps: the heatmap over the tool plane, :func:`stiffkit.task.plots.plot_task_figure`).
+    Returns the Figure."""
+    from .binned import binned_index, colour_norm, plot_binned
+
     check_index(ds, index)
     if ds.attrs.get("sampler") == "task":
         from ..task.plots import plot_task_figure
@@ -174,12 +180,20 @@ def plot_map(ds, index: str = "k_min", *, log: bool = True):
     plt = _plt("plot_map")
     grid = ds.attrs.get("sampler") == "grid" and sum(
         len(v) > 1 for v in grid_axes(ds)[1]) >= 2
-    cols = 3 if grid else 2
-    fig = plt.figure(figsize=(5.2 * cols, 4.6), layout="constrained")
-    plot_index_histograms(ds, [index], log=log, axes=np.array([fig.add_subplot(1, cols, 1)]))
-    plot_positions(ds, index, ax=fig.add_subplot(1, cols, 2, projection="3d"), log=log)
+    rows, cols = (2, 2) if grid else (1, 3)
+    fig = plt.figure(figsize=(11.0, 9.6) if grid else (13.0, 5.4), layout="constrained")
+    plot_index_histograms(ds, [index], log=log,
+                          axes=np.array([fig.add_subplot(rows, cols, 1)]))
     if grid:
-        plot_grid_slice(ds, index, ax=fig.add_subplot(1, cols, 3), log=log)
-    fig.suptitle(f"{ds.attrs.get('title', 'stiffness map')}: {ds.sizes['sample']} samples",
+        plot_grid_slice(ds, index, ax=fig.add_subplot(rows, cols, 2), log=log)
+    stats = ("median", "min")
+    norm = colour_norm([binned_index(ds, index, statistic=s).values for s in stats], log=log)
+    first = 3 if grid else 2
+    panels = [plot_binned(ds, index, statistic=stat, ax=fig.add_subplot(rows, cols, first + k),
+                          log=log, norm=norm, colorbar=False)
+              for k, stat in enumerate(stats)]
+    bar = fig.colorbar(panels[0].stiffkit_mesh, ax=panels, shrink=0.9)
+    bar.set_label(index_label(ds, index) + " (median and min per bin)")
+    fig.suptitle(f"{ds.attrs.get('title', 'stiffness map')}: {ds.sizes['sample']:,} samples",
                  fontsize=10)
     return fig

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import sys
 import time
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -30,9 +31,11 @@ def add_view_parser(subparsers) -> None:
         "in the legend. Needs stiffkit[viz].")
     s.add_argument("robot", metavar="ROBOT")
     s.add_argument("--spec", metavar="FILE", help="stiffness spec (TOML)")
-    s.add_argument("--frame", metavar="NAME", help="result frame (default: the spec's tip)")
+    s.add_argument("--frame", metavar="NAME",
+                   help="result frame (default: the map's with --map, else the spec's tip)")
     add_configuration_options(s)
-    s.add_argument("--method", default="joints", choices=("joints", "vjm"))
+    s.add_argument("--method", choices=("joints", "vjm"),
+                   help="stiffness method (default: the map's with --map, else joints)")
     s.add_argument("--wrench", metavar="FX,FY,FZ,MX,MY,MZ",
                    help="external wrench [N, N·m] at the frame, world axes: draws the ghost "
                    "and the arrows")
@@ -67,22 +70,26 @@ def add_view_parser(subparsers) -> None:
 
 
 def load_map(path: str):
-    """A map from ``path``: ``.npz`` (arrays; units in ``<name>__units``) or an xarray file."""
+    """A map from ``path``: a ``.nc``/``.zarr`` file from ``stiffkit map``
+    (:func:`stiffkit.maps.load_map`) or an ``.npz`` (arrays; units in ``<name>__units``)."""
     p = Path(path)
     if not p.exists():
         raise InputError(f"map file {str(p)!r} does not exist")
-    if p.suffix == ".npz":
-        with np.load(p, allow_pickle=False) as z:
-            data = {k: np.asarray(z[k]) for k in z.files}
+    suffix = p.suffix.lower()
+    if suffix == ".npz":
+        try:
+            with np.load(p, allow_pickle=False) as z:
+                data = {k: np.asarray(z[k]) for k in z.files}
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+            raise InputError(f"--map {str(p)!r} is not a readable .npz archive ({exc})") \
+                from None
         return _NpzMap(data)
-    try:
-        import xarray as xr
-    except ImportError:
-        raise MissingExtra("reading a netCDF/zarr map needs xarray: pip install "
-                           "stiffkit[maps]") from None
-    if p.is_dir() or p.suffix == ".zarr":
-        return xr.open_zarr(p)
-    return xr.open_dataset(p)
+    if suffix in (".nc", ".zarr"):
+        from ..maps.files import load_map as load_stiffness_map
+
+        return load_stiffness_map(p)  # NotAMap / IncompleteMap / MissingExtra: one line each
+    raise InputError(f"--map {str(p)!r} is not a map: give a .nc or .zarr file written by "
+                     "`stiffkit map`, or an .npz with 'position' (n, 3) and index arrays")
 
 
 class _Var:
@@ -101,6 +108,18 @@ class _NpzMap(dict):
         units = {k[:-7]: str(v) for k, v in data.items() if k.endswith("__units")}
         super().__init__({k: (v if k == "position" else _Var(v, units.get(k)))
                           for k, v in data.items() if not k.endswith("__units")})
+
+
+def _method_and_frame(args, robot, data) -> tuple[str, str | None]:
+    """The method and frame to draw: those given, else the map's (when it names ones this
+    robot has), else ``joints`` and the spec's tip."""
+    attrs = dict(getattr(data, "attrs", None) or {})
+    method = args.method or (attrs.get("method") if attrs.get("method") in ("joints", "vjm")
+                             else "joints")
+    frame = args.frame
+    if frame is None and attrs.get("frame") in robot.frame_names:
+        frame = str(attrs["frame"])
+    return str(method), frame
 
 
 def run_view(args) -> int:
@@ -127,6 +146,7 @@ def run_view(args) -> int:
     q, hinted = read_configuration(robot, q=args.q, q_deg=args.q_deg)
     wrench = number_list(args.wrench, "--wrench") if args.wrench else None
     data = load_map(args.map) if args.map else None
+    method, frame = _method_and_frame(args, robot, data)
     if live_viser:
         viewer = ViserViewer(robot, port=args.port,
                              allow_outside_meshes=args.allow_outside_meshes)
@@ -134,7 +154,7 @@ def run_view(args) -> int:
         viewer = Viewer(robot, server=not offline,
                         allow_outside_meshes=args.allow_outside_meshes)
     with viewer, limit_warnings_hidden(hinted):
-        ov = viewer.show(q, wrench=wrench, method=args.method, frame=args.frame,
+        ov = viewer.show(q, wrench=wrench, method=method, frame=frame,
                          ellipsoid=None if args.ellipsoid == "none" else args.ellipsoid,
                          rotational=args.rotational, scale=args.scale,
                          exaggerate=args.exaggerate)

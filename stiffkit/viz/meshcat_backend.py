@@ -30,6 +30,7 @@ import pinocchio as pin
 from .colors import to_hex
 from .geometry import visual_model
 from .legend import legend_png, text_png
+from .mapview import HIDING_COVERAGE, MAX_POINTS, behind, coverage, point_size, subsample
 from .overlays import Primitive, build_overlays, nice_scale, point_cloud_overlay
 from .placements import (
     fit_camera,
@@ -39,6 +40,7 @@ from .placements import (
     joint_placements,
     legend_items,
     scene_points,
+    view_direction,
 )
 from .placements import safe_name as _safe
 
@@ -91,6 +93,17 @@ def _geometry(pviz, obj):
     if is_shape(obj):
         return pviz.loadPrimitive(obj), True
     return loadMesh(obj.geometry), False
+
+
+def _unit_rings(n: int = 96) -> np.ndarray:
+    """The unit circles in the xy, yz and zx planes as line-segment end points (3, 6 n)."""
+    t = np.linspace(0.0, 2.0 * np.pi, n + 1)
+    c, s = np.cos(t), np.sin(t)
+    z = np.zeros_like(t)
+    pieces = []
+    for ring in (np.stack([c, s, z]), np.stack([z, c, s]), np.stack([s, z, c])):
+        pieces.append(np.stack([ring[:, :-1], ring[:, 1:]], axis=2).reshape(3, -1))
+    return np.hstack(pieces).astype(np.float32)
 
 
 def _decompose(T: np.ndarray):
@@ -172,7 +185,10 @@ class Viewer:
         self._cloud = None
         self._title = robot.name
         self._camera_set = False
+        self._view_direction: np.ndarray | None = None
         self.view_offset = np.zeros(3)
+        self.camera_target: np.ndarray | None = None  # world [m], set by set_camera
+        self.camera_position: np.ndarray | None = None
         self.vis["/Background"].set_property("top_color", [1.0, 1.0, 1.0])
         self.vis["/Background"].set_property("bottom_color", [0.80, 0.84, 0.90])
         self.vis["/Grid"].set_property("visible", False)  # meshcat's grid renders poorly here
@@ -231,7 +247,8 @@ class Viewer:
         """
         if target is None or position is None:
             fit_position, target = fit_camera(self._scene_points(),
-                                              self._scene_points(robot_only=True), target=target)
+                                              self._scene_points(robot_only=True), target=target,
+                                              direction=self.camera_direction())
             position = fit_position if position is None else position
         target = np.asarray(target, dtype=float)
         d = np.asarray(position, dtype=float) - target
@@ -243,10 +260,20 @@ class Viewer:
         self.vis["/Cameras/default/rotated/<object>"].set_property(
             "position", [float(d[0]), float(d[2]), float(-d[1])])
         self.view_offset = -target
+        self.camera_target, self.camera_position = target, target + d
         self._camera_set = True
+        self._view_direction = d / max(float(np.linalg.norm(d)), 1e-12)
 
-    def _scene_points(self, *, robot_only: bool = False) -> np.ndarray:
-        return scene_points(self.robot, self._overlays, self._cloud, robot_only=robot_only)
+    def camera_direction(self) -> np.ndarray:
+        """Unit vector from the scene towards the camera (world axes): the one of the last
+        :meth:`set_camera`, else the default (:func:`stiffkit.viz.placements.view_direction`)."""
+        if self._view_direction is not None:
+            return self._view_direction
+        return view_direction(self._scene_points(robot_only=True))
+
+    def _scene_points(self, *, robot_only: bool = False, cloud: bool = True) -> np.ndarray:
+        return scene_points(self.robot, self._overlays, self._cloud if cloud else None,
+                            robot_only=robot_only, label_size=self._label_size)
 
     # ----------------------------------------------------------------- overlays
     def show(self, q, *, wrench=None, method: str = "joints", frame: str | None = None,
@@ -300,7 +327,14 @@ class Viewer:
         import meshcat.geometry as mg
 
         node = self.node(e.name)
-        node["surface"].set_object(mg.Sphere(1.0), _material(e.color, depthWrite=False))
+        if e.style == "rings":  # its three principal sections: what is inside stays visible
+            node["surface"].delete()
+            node["rings"].set_object(mg.LineSegments(
+                mg.PointsGeometry(_unit_rings()),
+                mg.LineBasicMaterial(color=to_hex(e.color), linewidth=2)))
+        else:
+            node["rings"].delete()
+            node["surface"].set_object(mg.Sphere(1.0), _material(e.color, depthWrite=False))
         axes = np.array([[-1, 0, 0], [1, 0, 0], [0, -1, 0], [0, 1, 0], [0, 0, -1], [0, 0, 1]],
                         dtype=np.float32).T
         node["axes"].set_object(mg.LineSegments(
@@ -373,18 +407,44 @@ class Viewer:
         return list(line.pieces())
 
     # ----------------------------------------------------------------- maps
-    def show_map(self, source=None, index: str | None = None, **kwargs):
+    def show_map(self, source=None, index: str | None = None, *, cutaway: bool = True,
+                 max_points: int = MAX_POINTS, **kwargs):
         """Draw a workspace map as a point cloud coloured by ``index``, with a colour legend.
 
         Parameters as :func:`stiffkit.viz.overlays.point_cloud_overlay` (a dataset with
         ``position`` and index variables, or ``positions=, values=, index=, unit=``).
+        With ``cutaway``, a cloud dense enough to hide the robot is drawn only behind it, as
+        the camera sees it, so the robot stays in sight and the cut face shows the index inside
+        the workspace (see :mod:`stiffkit.viz.mapview`); at most ``max_points`` samples are
+        drawn. The legend
+        states the map's method and frame (from the file) and how many samples are drawn.
         """
         import meshcat.geometry as mg
 
-        kwargs.setdefault("reach", float(self.robot.length_scale))
+        reach = float(self.robot.length_scale)
+        kwargs.setdefault("reach", reach)
         cell = getattr(source, "attrs", {}).get("cell_size")
         if cell is not None and kwargs.get("point_size") is None:
             kwargs["point_size"] = float(cell)  # a task-space map: cells drawn edge to edge
+            cutaway = False  # one plane of cells, drawn whole
+        if "keep" not in kwargs:
+            pos = source["position"] if source is not None else kwargs.get("positions")
+            pos = np.asarray(pos, dtype=float).reshape(-1, 3)
+            keep = np.all(np.isfinite(pos), axis=1)  # (masked cells are not drawn anyway)
+            size = point_size(pos[keep], reach)
+            how = []
+            if cutaway and self._overlays is not None \
+                    and coverage(pos[keep], size) > HIDING_COVERAGE:
+                keep &= behind(pos, self.camera_direction(), self._scene_points(cloud=False),
+                               margin=0.05 * reach)
+                how.append("behind the robot, as the camera sees it")
+            if keep.sum() > max_points:
+                keep = subsample(keep, max_points)
+                how.append(f"a random {max_points:,}")
+            if how:
+                kwargs["keep"], kwargs["selection"] = keep, ", ".join(how)
+            if kwargs.get("point_size") is None and keep.any():
+                kwargs["point_size"] = point_size(pos[keep], reach)
         cloud = point_cloud_overlay(source, index, **kwargs)
         self._cloud = cloud
         self.node(cloud.name).set_object(mg.PointCloud(
@@ -490,6 +550,12 @@ class Viewer:
     def _label_scale(label) -> list[float]:
         _, aspect = text_png(label.text, label.color)
         return [label.height * aspect, label.height, 1.0]
+
+    @classmethod
+    def _label_size(cls, label) -> tuple[float, float]:
+        """Width and height [m] of a label's sprite."""
+        w, h, _ = cls._label_scale(label)
+        return w, h
 
     # ----------------------------------------------------------------- sharing
     def static_html(self, *, title: str | None = None) -> str:

@@ -181,6 +181,9 @@ class EllipsoidOverlay:
     min_fraction : float
         Drawn semi-axes are at least this fraction of the largest one, so a flat ellipsoid
         (rank-deficient compliance) stays visible; :attr:`semi_axes` keeps the exact values.
+    style : {"surface", "rings"}
+        A translucent surface, or its three principal sections as lines (so what lies inside,
+        the tool and the translational ellipsoid, stays visible): the rotational default.
     """
 
     name: str
@@ -193,10 +196,13 @@ class EllipsoidOverlay:
     frame: str
     color: RGBA
     min_fraction: float = 0.02
+    style: str = "surface"
 
     def __post_init__(self) -> None:
         for k in ("center", "axes", "radii"):
             object.__setattr__(self, k, _readonly(getattr(self, k)))
+        if self.style not in ("surface", "rings"):
+            raise InputError(f"ellipsoid style must be 'surface' or 'rings', got {self.style!r}")
 
     @property
     def semi_axes(self) -> np.ndarray:
@@ -304,6 +310,12 @@ class PointCloudOverlay:
         Colour range: ``vmin`` → first colour of ``colormap``, ``vmax`` → last.
     point_size : float
         Drawn point size [m].
+    method, frame : str
+        The map's stiffness method and frame (from the map file's attributes; "" if unknown).
+    n_samples : int
+        Samples in the map (``positions`` may hold fewer: see ``selection``).
+    selection : str
+        How the drawn points were chosen from the map ("" when all are drawn).
     """
 
     name: str
@@ -317,16 +329,33 @@ class PointCloudOverlay:
     colormap: str
     log: bool
     point_size: float
+    method: str = ""
+    frame: str = ""
+    n_samples: int = 0
+    selection: str = ""
 
     def __post_init__(self) -> None:
         for k in ("positions", "values", "colors"):
             object.__setattr__(self, k, _readonly(getattr(self, k)))
+        if not self.n_samples:
+            object.__setattr__(self, "n_samples", len(self.values))
 
     @property
     def label(self) -> str:
         scale = "log scale" if self.log else "linear"
-        return (f"map: {self.index} [{self.unit}], {self.colormap} {scale}, "
-                f"{format_number(self.vmin)} to {format_number(self.vmax)} {self.unit}")
+        what = ", ".join(x for x in (self.method, f"frame {self.frame}" if self.frame else "")
+                         if x)
+        return (f"map{f' ({what})' if what else ''}: {self.index} [{self.unit}], "
+                f"{self.colormap} {scale}, {format_number(self.vmin)} to "
+                f"{format_number(self.vmax)} {self.unit}")
+
+    @property
+    def drawn_label(self) -> str:
+        """How many of the map's samples are drawn and which ("" when all are)."""
+        if not self.selection:
+            return ""
+        return (f"map: {len(self.values):,} of {self.n_samples:,} samples drawn, "
+                f"{self.selection}")
 
 
 @dataclass(frozen=True)
@@ -402,6 +431,7 @@ def ellipsoid_overlay(
         name=f"ellipsoid/{block}", center=np.asarray(center, dtype=float), axes=R @ e.rotation,
         radii=e.radii, unit=e.unit, scale=float(scale), kind=kind, frame=frame,
         color=color or COLORS[f"ellipsoid {block}"], min_fraction=min_fraction,
+        style="surface" if block == "translation" else "rings",
     )
 
 
@@ -460,7 +490,7 @@ def point_cloud_overlay(
     source=None, index: str | None = None, *, positions=None, values=None,
     unit: str | None = None, vmin: float | None = None, vmax: float | None = None,
     colormap: str = "viridis", log: bool = False, point_size: float | None = None,
-    reach: float = 1.0,
+    reach: float = 1.0, keep=None, selection: str = "",
 ) -> PointCloudOverlay:
     """A workspace map as coloured points.
 
@@ -469,7 +499,8 @@ def point_cloud_overlay(
     source : Dataset-like, optional
         Anything with ``source["position"]`` (sample, 3) [m, world] and index variables
         ``source[index]`` (sample,) carrying ``.attrs["units"]`` (an ``xarray.Dataset`` from
-        :mod:`stiffkit.maps`, a dict of arrays, an ``np.load`` archive).
+        :mod:`stiffkit.maps`, a dict of arrays, an ``np.load`` archive). The map's ``method``
+        and ``frame`` attributes, when it has them, are stated in the legend.
     index : str, optional
         The variable to colour by (default: the first 1-D variable).
     positions, values : arrays, optional
@@ -477,8 +508,12 @@ def point_cloud_overlay(
     unit : str, optional
         Unit of the index (overrides ``attrs["units"]``); required with plain arrays.
     vmin, vmax : float, optional
-        Colour range (default: the finite values' range).
+        Colour range (default: the finite values' range over the whole map).
+    keep : bool array (n,), optional
+        The samples to draw (the colour range still spans all); ``selection`` says in the
+        legend how they were chosen.
     """
+    attrs = dict(getattr(source, "attrs", None) or {}) if source is not None else {}
     if source is not None:
         pos, val, index, src_unit = _map_arrays(source, index)
         unit = unit if unit is not None else src_unit
@@ -494,16 +529,26 @@ def point_cloud_overlay(
         raise InputError(f"positions must be (n, 3) and values (n,); got {pos.shape} and "
                          f"{val.shape}")
     drawn = np.all(np.isfinite(pos), axis=1)  # samples with no position (masked cells of a
-    pos, val = pos[drawn], val[drawn]         # task-space map) are not drawn
-    finite = val[np.isfinite(val) & ((val > 0) if log else True)]
+    #                                           task-space map) are not drawn
+    finite = val[drawn & np.isfinite(val) & ((val > 0) if log else True)]
     lo = float(np.min(finite)) if vmin is None and finite.size else vmin
     hi = float(np.max(finite)) if vmax is None and finite.size else vmax
     lo = 0.0 if lo is None else float(lo)
     hi = lo + 1.0 if hi is None else float(hi)
+    n_samples = len(val)
+    if keep is not None:
+        keep = np.asarray(keep, dtype=bool).reshape(-1)
+        if keep.shape != val.shape:
+            raise InputError(f"keep must be a bool array of {val.size} samples, got "
+                             f"{keep.shape}")
+        drawn &= keep
+    pos, val = pos[drawn], val[drawn]
     colors = map_colors(val, lo, hi, colormap, log=log)
     size = 0.012 * reach if point_size is None else float(point_size)
     return PointCloudOverlay("map/points", pos, val, colors, str(index), str(unit), lo, hi,
-                             colormap, bool(log), size)
+                             colormap, bool(log), size, method=str(attrs.get("method", "")),
+                             frame=str(attrs.get("frame", "")), n_samples=n_samples,
+                             selection=selection if keep is not None else "")
 
 
 def _free_direction(taken) -> np.ndarray:

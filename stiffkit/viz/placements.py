@@ -16,7 +16,7 @@ import pinocchio as pin
 from .geometry import BEAM_PREFIX
 
 __all__ = ["safe_name", "geometry_transforms", "ghost_objects", "is_shape", "joint_placements",
-           "scene_points", "fit_camera", "legend_items"]
+           "scene_points", "fit_camera", "view_direction", "legend_items"]
 
 
 def safe_name(name: str) -> str:
@@ -72,10 +72,19 @@ def ghost_objects(robot, gmodel, bent_links) -> list:
     return out
 
 
-def scene_points(robot, overlays=None, cloud=None, *, robot_only: bool = False) -> np.ndarray:
+def _label_size_estimate(label) -> tuple[float, float]:
+    """Width and height [m] of a text label: about 0.6 of its height per character, plus a
+    margin (DejaVu Sans averages 0.55 em per character)."""
+    h = float(label.height)
+    return 0.6 * h * len(label.text) + h, h
+
+
+def scene_points(robot, overlays=None, cloud=None, *, robot_only: bool = False,
+                 label_size=None) -> np.ndarray:
     """Points (n, 3) [m] a view must keep in sight: the joints (at the overlays' ``q``, else
-    neutral), the result frame, the ellipsoids' principal tips, arrow ends, ghost joints and
-    the map's finite points."""
+    neutral), the result frame, the ellipsoids' principal tips, arrow ends, ghost joints, the
+    labels' whole extent (``label_size(label)`` gives a label's width and height [m]; default
+    an estimate from its text) and the map's finite points."""
     q = overlays.q if overlays is not None else pin.neutral(robot.model)
     pts = [np.array(m.translation) for m in joint_placements(robot, q)]
     if overlays is not None:
@@ -90,23 +99,33 @@ def scene_points(robot, overlays=None, cloud=None, *, robot_only: bool = False) 
         pts.extend(a.end for a in overlays.arrows)
         if overlays.ghost is not None:
             pts.extend(overlays.ghost.joint_placements[:, :3, 3])
+        for label in overlays.labels:  # the whole text, whichever way the camera looks
+            half = 0.5 * max((label_size or _label_size_estimate)(label))
+            pts.extend(label.position + half * s for s in np.vstack([np.eye(3), -np.eye(3)]))
     if cloud is not None:
         pts.extend(cloud.positions[np.all(np.isfinite(cloud.positions), axis=1)])
     return np.array(pts)
 
 
-def fit_camera(points, arm_points, *, target=None,
-               fov_deg: float = 75.0) -> tuple[np.ndarray, np.ndarray]:
-    """Camera ``(position, target)`` [m, world] looking at ``target`` (default: the centre of
-    ``points``) from the nearest distance that keeps every point in a vertical field of view
-    ``fov_deg``; from above for a flat arm (``arm_points`` spread in z under 5 % of x, y),
-    else obliquely."""
-    pts, arm = np.asarray(points, dtype=float), np.asarray(arm_points, dtype=float)
-    target = (0.5 * (pts.min(axis=0) + pts.max(axis=0)) if target is None
-              else np.asarray(target, dtype=float))
+def view_direction(arm_points) -> np.ndarray:
+    """The default unit vector from the scene towards the camera (world axes): from above for
+    a flat arm (``arm_points`` spread in z under 5 % of x, y), else obliquely."""
+    arm = np.asarray(arm_points, dtype=float)
     flat = np.ptp(arm[:, 2]) < 0.05 * max(np.ptp(arm[:, 0]), np.ptp(arm[:, 1]))
     direction = np.array([0.3, -0.6, 1.0]) if flat else np.array([1.0, -1.25, 0.65])
-    direction /= np.linalg.norm(direction)
+    return direction / np.linalg.norm(direction)
+
+
+def fit_camera(points, arm_points, *, target=None, fov_deg: float = 75.0,
+               direction=None) -> tuple[np.ndarray, np.ndarray]:
+    """Camera ``(position, target)`` [m, world] looking at ``target`` (default: the centre of
+    ``points``) from the nearest distance that keeps every point in a vertical field of view
+    ``fov_deg``, along ``direction`` (default :func:`view_direction` of ``arm_points``)."""
+    pts = np.asarray(points, dtype=float)
+    target = (0.5 * (pts.min(axis=0) + pts.max(axis=0)) if target is None
+              else np.asarray(target, dtype=float))
+    direction = (view_direction(arm_points) if direction is None
+                 else np.asarray(direction, dtype=float) / np.linalg.norm(direction))
     rel = pts - target
     along = rel @ direction
     across = np.linalg.norm(rel - np.outer(along, direction), axis=1)
@@ -120,4 +139,6 @@ def legend_items(overlays=None, cloud=None) -> list:
     items = list(overlays.legend) if overlays is not None else []
     if cloud is not None:
         items.append(((0.267, 0.005, 0.329, 1.0), cloud.label))
+        if getattr(cloud, "drawn_label", ""):  # how many samples are drawn, and which
+            items.append((None, cloud.drawn_label))
     return items
