@@ -16,7 +16,7 @@ import numpy as np
 
 from .._cli_args import check_output, number_list
 from .._cli_joints import add_configuration_options, limit_warnings_hidden, read_configuration
-from ..errors import InputError, MissingExtra
+from ..errors import InputError
 
 __all__ = ["add_view_parser", "run_view", "load_map"]
 
