@@ -36,6 +36,7 @@ from .errors import (
     UnknownIndex,
 )
 from .files import load_map, save_map
+from .binned import binned_index, plot_binned
 from .plots import plot_grid_slice, plot_index_histograms, plot_map, plot_positions
 from .samplers import ArraySampler, GridSampler, Sampler, SobolSampler, UniformSampler
 from .summary import INDEX_NAMES, index_histogram, map_summary
@@ -56,6 +57,8 @@ __all__ = [
     "plot_positions",
     "plot_grid_slice",
     "plot_map",
+    "plot_binned",
+    "binned_index",
     "MapError",
     "NotAMap",
     "IncompleteMap",

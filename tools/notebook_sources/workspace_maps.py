@@ -15,8 +15,8 @@ the absolute numbers illustrate the method, not a particular arm.
 import numpy as np
 import matplotlib.pyplot as plt
 import stiffkit
-from stiffkit.maps import (GridSampler, SobolSampler, load_map, map_summary, plot_grid_slice,
-                           plot_index_histograms, plot_positions, stiffness_map)
+from stiffkit.maps import (GridSampler, SobolSampler, load_map, map_summary, plot_binned,
+                           plot_grid_slice, plot_index_histograms, stiffness_map)
 
 robot = stiffkit.load_robot("ur5")
 sampler = SobolSampler(2048, seed=1)          # scrambled Sobol' points within the joint limits
@@ -52,15 +52,19 @@ plot_index_histograms(ds, ["k_min", "k_max", "condition", "kr_min"], bins=30)
 plt.show()
 """),
 ("md", r"""
-Where is the arm softest? The tool positions in the base frame, coloured by `k_min`: the
+Where is the arm softest? A 3-D scatter of the tool positions would show only the outer shell
+of the workspace. `plot_binned` bins the samples over the tool's radius $\sqrt{x^2 + y^2}$ and
+height $z$ (world frame) and colours each bin by the median `k_min` of the samples in it
+(`statistic="min"` shows the softest pose reaching each bin; white bins are out of reach): the
 stiffness drops as the arm stretches out.
 """),
 ("code", r"""
-plot_positions(ds, "k_min")
+plot_binned(ds, "k_min", statistic="median")
 plt.show()
 r = np.linalg.norm(ds.position.values[:, :2], axis=1)
-print("correlation of k_min with the horizontal reach:",
-      round(float(np.corrcoef(r, np.log(ds.k_min.values))[0, 1]), 2))
+correlation = float(np.corrcoef(r, np.log(ds.k_min.values))[0, 1])
+print("correlation of log k_min with the horizontal reach:", round(correlation, 2))
+assert correlation < 0  # softer farther out
 """),
 ("md", r"""
 ## Grid maps
@@ -96,7 +100,9 @@ local processes, `scheduler="local"` or a scheduler address over a Dask cluster 
 same numbers as the serial run.
 
 From the command line: `stiffkit map ur5 --samples 1000000 --method vjm --workers 2 --out
-ur5.zarr`, then `stiffkit map-plot ur5.zarr --index k_min`.
+ur5.zarr`, then `stiffkit map-plot ur5.zarr --index k_min`. A second run on the same file is
+refused while the first holds it (`ur5.zarr.lock` names its PID); SIGTERM stops a run like
+Ctrl-C, and a full disk stops it with one line; the finished chunks are kept either way.
 """),
 ("code", r"""
 import tempfile, pathlib, xarray as xr
