@@ -94,18 +94,21 @@ def _running(pid: int) -> bool:
     return _state(pid) not in (None, "Z")
 
 
-def _children(pid: int) -> list[int]:
-    """Processes whose parent is ``pid`` (from the process table, whichever thread forked)."""
-    out = []
+def _descendants(pid: int) -> list[int]:
+    """Children of ``pid``, their children and so on (from the process table: a fork server's
+    workers included)."""
+    parents: dict[int, int] = {}
     for entry in os.listdir("/proc"):
         if entry.isdigit():
             try:
                 with open(f"/proc/{entry}/stat") as f:
-                    ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+                    parents[int(entry)] = int(f.read().rsplit(")", 1)[1].split()[1])
             except (OSError, ValueError, IndexError):
                 continue
-            if ppid == pid:
-                out.append(int(entry))
+    out, frontier = [], {pid}
+    while frontier:
+        frontier = {p for p, pp in parents.items() if pp in frontier}
+        out.extend(sorted(frontier))
     return out
 
 
@@ -125,8 +128,10 @@ def _env(**extra) -> dict:
     return dict(os.environ, PYTHONPATH=path, **extra)
 
 
-def _start_held(tmp_path: Path, argv: list[str]) -> subprocess.Popen:
-    """Start ``stiffkit argv`` in a child that holds after two chunks; wait until it holds."""
+def _start_held(tmp_path: Path, argv: list[str]) -> tuple[subprocess.Popen, list[int]]:
+    """Start ``stiffkit map argv --workers 2`` in a child that holds after two chunks; wait
+    until it holds and its two worker processes are in the process table."""
+    argv = ["map", *argv, "--workers", "2"]
     hold = tmp_path / "holding"
     env = _env(HOLD_FILE=str(hold))
     proc = subprocess.Popen([sys.executable, "-c", HOLD, *argv], cwd=tmp_path, env=env,
@@ -137,7 +142,19 @@ def _start_held(tmp_path: Path, argv: list[str]) -> subprocess.Popen:
         proc.kill()
         raise
     assert proc.poll() is None, proc.communicate()
-    return proc
+    try:
+        _wait(lambda: len(_descendants(proc.pid)) >= 2, 30.0, "two worker processes")
+    except AssertionError:
+        proc.kill()
+        raise
+    return proc, _descendants(proc.pid)
+
+
+def _assert_resumes(ur5, out, reference) -> None:
+    """The same request on ``out`` completes the map, equal to ``reference`` bit for bit."""
+    resumed = stiffness_map(ur5, SobolSampler(N, seed=3), out=out, **KW)
+    xr.testing.assert_identical(reference, resumed.load())
+    resumed.close()
 
 
 def _cleanup(proc: subprocess.Popen, pids) -> None:
@@ -153,14 +170,11 @@ def test_second_writer_refused_and_workers_end_with_a_killed_parent(tmp_path, ur
                                                                    capsys):
     """Run A (2 worker processes) holds mid-map. A second run on the same out (no-resume, the
     issue's corrupting case), save_map onto it and the CLI are refused with one line naming
-    A's PID. SIGKILL to A: its workers (found in the process table) are gone; the lock died
-    with A, so the same request resumes and equals the in-memory map bit for bit."""
+    A's PID. SIGKILL to A: its workers (every descendant in the process table) are gone; the
+    lock died with A, so the same request resumes and equals the in-memory map bit for bit."""
     out = tmp_path / "m.zarr"
-    a = _start_held(tmp_path, ["map", *CLI_ARGS, "--workers", "2", "--out", out.name])
-    workers: list[int] = []
+    a, workers = _start_held(tmp_path, [*CLI_ARGS, "--out", out.name])
     try:
-        _wait(lambda: len(_children(a.pid)) >= 2, 30.0, "two worker processes")
-        workers = _children(a.pid)
         with pytest.raises(MapLocked, match=rf"PID {a.pid}\b") as exc:
             stiffness_map(ur5, SobolSampler(N, seed=3), out=out, resume=False, **KW)
         assert exc.value.pid == a.pid
@@ -179,9 +193,7 @@ def test_second_writer_refused_and_workers_end_with_a_killed_parent(tmp_path, ur
               f"workers {workers} to end after their parent was killed")
     finally:
         _cleanup(a, workers)
-    resumed = stiffness_map(ur5, SobolSampler(N, seed=3), out=out, **KW)
-    xr.testing.assert_identical(reference, resumed.load())
-    resumed.close()
+    _assert_resumes(ur5, out, reference)
     assert not out.with_name(out.name + ".lock").exists()
 
 
@@ -231,11 +243,8 @@ def test_sigterm_stops_like_ctrl_c_and_resumes_bit_identical(tmp_path, ur5, refe
     exit code, exit status 143 (128 + SIGTERM), no worker left, chunks kept; the same command
     resumes to the in-memory map bit for bit."""
     out = tmp_path / "m.nc"
-    a = _start_held(tmp_path, ["map", *CLI_ARGS, "--workers", "2", "--out", out.name])
-    workers: list[int] = []
+    a, workers = _start_held(tmp_path, [*CLI_ARGS, "--out", out.name])
     try:
-        _wait(lambda: len(_children(a.pid)) >= 2, 30.0, "two worker processes")
-        workers = _children(a.pid)
         a.send_signal(signal.SIGTERM)
         _, err = a.communicate(timeout=60)
         assert a.returncode == 143, err
@@ -248,9 +257,7 @@ def test_sigterm_stops_like_ctrl_c_and_resumes_bit_identical(tmp_path, ur5, refe
     kept, total = PartStore(out).progress()
     assert 2 <= kept < total == N // CHUNK
     assert f"{kept} of {total} chunks" in err
-    resumed = stiffness_map(ur5, SobolSampler(N, seed=3), out=out, **KW)
-    xr.testing.assert_identical(reference, resumed.load())
-    resumed.close()
+    _assert_resumes(ur5, out, reference)
 
 
 # ------------------------------------------------------------------------------ full disk
@@ -286,9 +293,7 @@ def test_full_disk_is_one_line_and_resume_is_bit_identical(tmp_path, ur5, refere
     assert leftovers == [], leftovers
     if where == "assembly":
         assert f"{N // CHUNK} of {N // CHUNK} chunks" in err
-    resumed = stiffness_map(ur5, SobolSampler(N, seed=3), out=out, **KW)
-    xr.testing.assert_identical(reference, resumed.load())
-    resumed.close()
+    _assert_resumes(ur5, out, reference)
 
 
 def test_disk_full_in_python(ur5, tmp_path, monkeypatch):

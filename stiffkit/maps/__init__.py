@@ -23,6 +23,7 @@ Optional packages are imported on first use: xarray, h5netcdf (with h5py), zarr 
 matplotlib for the plots with ``pip install "stiffkit[plot]"``.
 """
 
+from .binned import binned_index, plot_binned
 from .driver import stiffness_map
 from .errors import (
     DiskFull,
@@ -36,7 +37,6 @@ from .errors import (
     UnknownIndex,
 )
 from .files import load_map, save_map
-from .binned import binned_index, plot_binned
 from .plots import plot_grid_slice, plot_index_histograms, plot_map, plot_positions
 from .samplers import ArraySampler, GridSampler, Sampler, SobolSampler, UniformSampler
 from .summary import INDEX_NAMES, index_histogram, map_summary

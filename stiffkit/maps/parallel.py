@@ -124,29 +124,41 @@ def run_serial(tasks: Iterable[ChunkTask]) -> Results:
         yield run_chunk(task)
 
 
-def _watch_parent(parent: int) -> None:
-    while os.getppid() == parent:
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # pragma: no cover - exists, owned by someone else
+        return True
+    return True
+
+
+def _watch(parent: int, driver: int) -> None:
+    while os.getppid() == parent and (driver == parent or _alive(driver)):
         time.sleep(PARENT_CHECK)
     os._exit(1)
 
 
-def _worker_init(parent: int) -> None:
-    """Initializer of every local worker process: end with the parent ``parent`` (the kernel's
-    parent-death signal on Linux, a watchdog thread everywhere), leave Ctrl-C and SIGTERM to
-    the parent's handling, and report a file-size limit as an error, not a kill."""
+def _worker_init(driver: int) -> None:
+    """Initializer of every local worker process: end with the map's process ``driver`` (the
+    kernel's parent-death signal on Linux, a watchdog thread everywhere; with the forkserver
+    start method the parent is the fork server, which ends with the driver), leave Ctrl-C and
+    SIGTERM to the driver, and report a file-size limit as an error, not a kill."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler, inherited by fork
     if hasattr(signal, "SIGXFSZ"):
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # EFBIG instead (Python's own default)
+    parent = os.getppid()
     if sys.platform.startswith("linux"):
         try:
             ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL),
                                                     0, 0, 0)
         except (OSError, AttributeError):  # pragma: no cover - no prctl: the watchdog serves
             pass
-    if os.getppid() != parent:  # the parent died before the signal was armed
+    if os.getppid() != parent or not _alive(driver):  # gone before the signal was armed
         os._exit(1)
-    threading.Thread(target=_watch_parent, args=(parent,), daemon=True,
+    threading.Thread(target=_watch, args=(parent, driver), daemon=True,
                      name="stiffkit-parent-watch").start()
 
 
