@@ -406,7 +406,8 @@ def test_planar_map_k_min_closed_form_and_plot_not_flat(planar, tmp_path):
     """Issue 14, item 3: the planar 2R map (joints only; its z direction is rigid) has the
     finite softest stiffness k_min = 1/λ+ of the closed-form in-plane C_tt in every sample
     (it was 0 everywhere) and k_max = inf; the default map-plot (index k_min) colours the
-    tool positions and the grid slice by those values — not one flat colour."""
+    grid slice and the median and minimum per (x, y) bin by those values — not one flat
+    colour, no bin that samples reach left without a finite value."""
     pytest.importorskip("matplotlib")
     import matplotlib
 
@@ -426,10 +427,16 @@ def test_planar_map_k_min_closed_form_and_plot_not_flat(planar, tmp_path):
     fig = plot_map(ds)  # the default index
     drawn = [c.get_array() for ax in fig.axes for c in ax.collections
              if c.get_array() is not None and np.size(c.get_array()) == 143]
-    assert len(drawn) == 2  # the positions and the grid slice (two joints: every sample)
-    for values in drawn:
-        v = np.ma.filled(values, np.nan)
-        assert np.isfinite(v).all() and v.max() > 3 * v.min()
+    assert len(drawn) == 1  # the grid slice (two joints: every sample)
+    binned = [ax.stiffkit_mesh.get_array() for ax in fig.axes if hasattr(ax, "stiffkit_mesh")]
+    assert len(binned) == 2  # median and minimum per bin
+    for values in drawn + binned:
+        v = np.ma.compressed(values)  # the bins that samples reach
+        assert v.size and np.isfinite(v).all() and v.max() > 3 * v.min()
+    from stiffkit.maps.binned import binned_index
+
+    b = binned_index(ds, "k_min")
+    assert b.coordinates == "xy" and np.isfinite(b.values[b.counts > 0]).all()
     plt.close(fig)
 
 
