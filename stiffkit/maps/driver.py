@@ -4,7 +4,10 @@ The samples are cut into chunks; each chunk runs the batched kernel of
 :mod:`stiffkit.maps.compute` in this process, on local worker processes or on a Dask cluster
 (:mod:`stiffkit.maps.parallel`). With ``out=`` every finished chunk is written to
 ``<out>.parts/`` at once, so an interrupted map (Ctrl-C, a killed process) resumes where it
-stopped, and the map is assembled into ``out`` chunk by chunk when all are done.
+stopped, and the map is assembled into ``out`` chunk by chunk when all are done. The run holds
+``<out>.lock`` throughout (:mod:`stiffkit.maps.lock`): a second run on the same ``out`` is
+refused with :class:`MapLocked` naming the holder's PID. A full disk raises :class:`DiskFull`
+and a Dask cluster without workers :class:`NoWorkers`, both saying how many chunks are kept.
 """
 
 from __future__ import annotations
@@ -245,6 +248,12 @@ def stiffness_map(
     ------
     InputError, SpecMissing, FrameNotFound, MapMismatch, MissingExtra
         With a message that names what is wrong.
+    MapLocked
+        Another run is writing ``out`` (the message names its PID).
+    DiskFull, NoWorkers
+        The disk ran out, or a Dask cluster had no worker for
+        :data:`stiffkit.maps.parallel.NO_WORKER_WAIT` s; the finished chunks are kept and the
+        same call resumes.
 
     Examples
     --------
