@@ -113,3 +113,7 @@ def __getattr__(name: str):
 
         return stiffness_map
     raise AttributeError(f"module 'stiffkit' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | {"stiffness_map"})
