@@ -427,10 +427,12 @@ def test_view_map_of_a_urdf_is_one_line(tmp_path, capsys):
 # ------------------------------------------------------------------------------ top level
 def test_stiffness_map_at_the_top_level_stays_lazy(planar):
     """``stiffkit.stiffness_map`` is ``stiffkit.maps.stiffness_map``, and ``import stiffkit``
-    does not import the maps package (nor xarray)."""
+    imports none of the maps' optional packages (xarray, zarr, h5netcdf, Dask, matplotlib)."""
+    heavy = ("xarray", "zarr", "h5netcdf", "h5py", "dask", "distributed", "matplotlib")
     code = ("import sys, stiffkit; assert 'stiffness_map' in stiffkit.__all__; "
-            "print(sorted(m for m in ('stiffkit.maps', 'xarray') if m in sys.modules))")
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+            f"print(sorted(m for m in {heavy!r} if m in sys.modules))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=_env())
     assert run.returncode == 0 and run.stdout.strip() == "[]", run.stdout + run.stderr
     assert stiffkit.stiffness_map is stiffness_map
     q = np.radians([[90.0, -90.0], [30.0, 45.0]])
