@@ -84,7 +84,7 @@ def test_number_lists_accept_decimal_forms():
     assert number_list(" ", "--q") == []  # a robot without movable joints
 
 
-def test_underscores_refused_on_the_command_line(capsys):
+def test_underscores_refused_on_the_command_line(capsys, tmp_path):
     code, _, err = run(capsys, "stiffness", "planar_2r", "--q", "1_0,0.5")
     assert code == 2 and err.count("\n") == 1 and "'_' digit separators" in err
     with pytest.raises(SystemExit) as info:  # a type=float option, through the parser
@@ -93,6 +93,10 @@ def test_underscores_refused_on_the_command_line(capsys):
     with pytest.raises(SystemExit):  # a type=int option
         main(["plan-experiment", "ur5", "--candidates", "2_00"])
     assert "expected an integer" in capsys.readouterr().err
+    code, _, err = run(capsys, "map", "planar_2r", "--grid", "1_0,3", "--out",
+                       str(tmp_path / "m.nc"))  # a count list: int('1_0') is 10 in Python
+    assert code == 2 and err.count("\n") == 1 and "'1_0' is not a plain integer" in err
+    assert not (tmp_path / "m.nc").exists()
 
 
 def test_dev_null_is_named_for_what_it_is(capsys, tmp_path):

@@ -52,10 +52,12 @@ def _signals_like_ctrl_c():
 
 
 def _ints(text: str, what: str) -> list[int]:
-    try:
-        values = [int(v) for v in text.replace(" ", "").split(",") if v != ""]
-    except ValueError:
-        raise InputError(f"{what}: expected comma-separated integers, got {text!r}") from None
+    tokens = [v for v in text.replace(" ", "").split(",") if v != ""]
+    bad = [v for v in tokens if not v.lstrip("+").isdigit() or not v.isascii()]
+    if bad:
+        raise InputError(f"{what}: expected comma-separated integers, got {text!r} "
+                         f"({bad[0]!r} is not a plain integer such as 10)")
+    values = [int(v) for v in tokens]
     if not values or any(v <= 0 for v in values):
         raise InputError(f"{what}: counts must be positive integers, got {text!r}")
     return values
