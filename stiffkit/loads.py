@@ -120,6 +120,11 @@ class LoadResponse:
         The same parts summed per compliant element as :func:`stiffkit.links.compliant_elements`
         names them (``joint <name>``, ``bearing <joint>``, ``link <name>[<segment>]``), the
         elements of :mod:`stiffkit.budget`.
+    deformations : dict of str to ndarray (6,)
+        Each bearing's, matrix link's and beam segment's own small displacement [m, rad] of
+        its end frame E relative to its start, in E's axes (the ``u_e`` that the ghost
+        picture bends by; for a tip wrench alone it equals ``C_e X_eᵀ w``). Empty for
+        ``links=False``.
     """
 
     displacement: np.ndarray
@@ -127,6 +132,7 @@ class LoadResponse:
     joint_deflection: np.ndarray
     contributions: dict
     elements: dict = field(default_factory=dict)
+    deformations: dict = field(default_factory=dict)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -256,6 +262,7 @@ def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, 
         if dq[j.idx_v] != 0.0:
             contributions[f"joint {j.name}"] = J[:, j.idx_v] * dq[j.idx_v]
     elements = dict(contributions)
+    deformations: dict[str, np.ndarray] = {}
     if not links:
         return LoadResponse(dx, tau, dq, contributions, elements)
     for e in compliant_elements(robot, frame):
@@ -269,6 +276,7 @@ def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, 
         R = oMe.rotation
         u = e.compliance @ np.concatenate([R.T @ w[:3], R.T @ w[3:]])
         contributions[e.name] = elements[e.name] = _carry(R, oMe.translation, p_tip, u)
+        deformations[e.name] = u
         dx = dx + contributions[e.name]
     beams = _beam_links(robot)
     path = path_joints(robot, fr.parentJoint)
@@ -276,8 +284,8 @@ def load_response(robot: Robot, state: KinematicState, frame: str, point_loads, 
         if jid in beams:
             target = _joint_anchor(model, world, path[k + 1]) if k + 1 < len(path) else p_tip
             dx = dx + _link_pieces(robot, beams[jid], jid, world, target, p_tip, contributions,
-                                   elements)
-    return LoadResponse(dx, tau, dq, contributions, elements)
+                                   elements, deformations)
+    return LoadResponse(dx, tau, dq, contributions, elements, deformations)
 
 
 def _matrix_wrench(robot: Robot, world: _World, e, o: np.ndarray) -> np.ndarray:
@@ -311,9 +319,12 @@ def _carry(R: np.ndarray, origin: np.ndarray, p_tip: np.ndarray, u: np.ndarray) 
     return np.concatenate([du + _cross(dphi, p_tip - origin), dphi])
 
 
-def _link_pieces(robot, link, jid, world, target, p_tip, contributions, elements) -> np.ndarray:
+def _link_pieces(robot, link, jid, world, target, p_tip, contributions, elements,
+                 deformations=None) -> np.ndarray:
     """Tip displacement from the pieces of ``link``'s centre line up to ``target`` (each
-    piece in ``contributions``, summed per centre-line segment in ``elements``)."""
+    piece in ``contributions``, summed per centre-line segment in ``elements``; each
+    segment's own end displacement, its pieces carried to the segment's end, in
+    ``deformations``)."""
     model = robot.model
     ls = robot.spec.links[link]
     mat, sec = ls.material, ls.section
@@ -354,6 +365,11 @@ def _link_pieces(robot, link, jid, world, target, p_tip, contributions, elements
         contributions[f"link {link}[{s0:.4g}-{s1:.4g} m]"] = d
         segment = f"link {link}[{k}]"
         elements[segment] = elements.get(segment, 0.0) + d
+        if deformations is not None:  # carried along the straight segment to its end
+            end, _ = _point_at(pts, min(arcs[k + 1], s_tip), arcs)
+            lever = R.T @ (end - b)
+            deformations[segment] = deformations.get(segment, 0.0) + np.concatenate(
+                [u[:3] + _cross(u[3:], lever), u[3:]])
         dx += d
     return dx
 

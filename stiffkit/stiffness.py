@@ -277,14 +277,22 @@ def deflection_parts(d: Deflection) -> dict[str, np.ndarray]:
     """Each compliant element's part [m, rad] of ``d.displacement`` (reference-frame axes):
     ``joint <name>``, ``bearing <joint>``, ``link <name>[<segment>]`` (methods joints, vjm;
     linear, not loaded mode). The parts add up to the displacement."""
-    from .loads import load_response
-
     result = d.result
     if result.method not in ("joints", "vjm") or "equilibrium" in result.details:
         raise InputError("deflection parts are a linear breakdown of methods 'joints' and "
                          f"'vjm' (not loaded mode); got method {result.method!r}")
+    resp, T = _load_response(d)
+    return {name: T.T @ v for name, v in resp.elements.items()}
+
+
+def _load_response(d: Deflection):
+    """The :class:`stiffkit.loads.LoadResponse` of a linear ``joints``/``vjm``/``components``
+    deflection (its wrench and self-weight), and the reference-frame → world rotation."""
+    from .loads import load_response
+
+    result = d.result
     robot = result.details["_state"].robot
     state, points, lines, T = _load_setup(robot, result, d.wrench, d.gravity)
     resp = load_response(robot, state, result.frame, points, lines,
                          result.details["joint_compliance"], links=result.method != "joints")
-    return {name: T.T @ v for name, v in resp.elements.items()}
+    return resp, T

@@ -216,6 +216,55 @@ def test_ghost_tip_moves_by_the_deflection_to_first_order(ur5):
     assert set(g.bent_links) == {"upper_arm_link", "forearm_link"}
 
 
+@pytest.mark.parametrize("gravity,wrench", [("lumped", None), ("distributed", None),
+                                            ("distributed", [30.0, -20.0, 40.0, 2.0, 1.0, -3.0])])
+def test_ghost_under_self_weight_moves_by_the_deflection_to_first_order(gravity, wrench):
+    """Self-weight loads every beam, bearing and joint, not only through the frame's wrench:
+    the ghost tip (its elements bent by :attr:`LoadResponse.deformations`) moves by the
+    deflection that :func:`stiffkit.deflection` prints, to first order in X (the error halves
+    with X). Spatial arm with offsets, tilted frames, polyline, bearings and shear
+    (tests/feature_arm.py); before the fix the ghost missed by 83 % of δx."""
+    sys.path.insert(0, str(__import__("pathlib").Path(__file__).parent))
+    import feature_arm
+
+    robot = feature_arm.load()
+    q = np.zeros(robot.nq) + 0.05 * np.random.default_rng(1).standard_normal(robot.nq)
+    d = stiffkit.deflection(robot, q, wrench, method="vjm", gravity=gravity)
+    oMf = stiffkit.KinematicState(robot, q, warn_limits=False).frame_placement(d.frame)
+    errors = []
+    for X in (1e-3, 5e-4):
+        g = ghost_overlay(robot, d, exaggeration=X)
+        dp = (g.frame_placement[:3, 3] - oMf.translation) / X
+        dphi = pin.log3(g.frame_placement[:3, :3] @ oMf.rotation.T) / X
+        np.testing.assert_allclose(dp, d.translation, rtol=0,
+                                   atol=1e-5 * np.abs(d.translation).max())
+        np.testing.assert_allclose(dphi, d.rotation, rtol=0,
+                                   atol=1e-5 * np.abs(d.rotation).max())
+        errors.append(np.linalg.norm(dp - d.translation))
+    assert errors[1] < 0.6 * errors[0]  # second-order remainder, not a fixed miss
+    assert len(g.bent_links) >= 2
+
+
+def test_load_response_deformations_are_the_element_compliance_times_the_wrench():
+    """For a tip wrench alone an element's own deformation is u_e = C_e X_eᵀ w (the formula of
+    stiffkit.viz.ghost.element_deformations) — a second route to
+    LoadResponse.deformations, which walks the loads piece by piece."""
+    sys.path.insert(0, str(__import__("pathlib").Path(__file__).parent))
+    import feature_arm
+
+    from stiffkit.stiffness import _load_response
+    from stiffkit.viz.ghost import element_deformations
+
+    robot = feature_arm.load()
+    q = np.zeros(robot.nq) + 0.05 * np.random.default_rng(2).standard_normal(robot.nq)
+    d = stiffkit.deflection(robot, q, [30.0, -20.0, 40.0, 2.0, 1.0, -3.0], method="vjm")
+    walked = _load_response(d)[0].deformations
+    formula = element_deformations(robot, d)
+    assert {e.name for e, _ in formula} == set(walked) and len(walked) >= 4
+    for e, u in formula:
+        np.testing.assert_allclose(walked[e.name], u, rtol=0, atol=1e-9 * np.abs(u).max())
+
+
 def test_hermite_centre_line_is_the_exact_cantilever_curve():
     """Tip force P (y and z) on a clamped rod: v(s) = P s²(3L − s)/(6EI) at interior points."""
     L, E, G, d = 0.3, 2.0e11, 7.7e10, 0.005

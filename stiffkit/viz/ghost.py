@@ -132,13 +132,23 @@ def hermite_centre_line(start, end_rotation, end, u, xi) -> np.ndarray:
 
 
 def element_deformations(robot, deflection) -> list:
-    """``[(element, u_e)]`` with ``u_e = C_e X_eᵀ w`` [m, rad] in each element frame E.
+    """``[(element, u_e)]`` with ``u_e = C_e X_eᵀ w`` [m, rad] in each element frame E
+    (under self-weight, each element's own deformation from all the loads it carries:
+    :attr:`stiffkit.loads.LoadResponse.deformations`; loaded mode: the frame's wrench only).
 
     Methods ``vjm`` and ``components`` (the same elements, ``C = D B A`` equals vjm) have
     elements; other methods give an empty list.
     """
     if deflection.method not in ("vjm", "components"):
         return []
+    details = deflection.result.details
+    if deflection.gravity and "equilibrium" not in details and "joint_compliance" in details:
+        # self-weight loads every element, not only through the frame's wrench
+        from ..stiffness import _load_response
+
+        deformations = _load_response(deflection)[0].deformations
+        return [(e, deformations.get(e.name, np.zeros(6)))
+                for e in compliant_elements(robot, deflection.frame)]
     from ..state import KinematicState
 
     state = KinematicState(robot, deflection.q, warn_limits=False)
