@@ -14,6 +14,8 @@ import math
 import socket
 import sys
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -257,6 +259,48 @@ def test_explorer_errors_stay_in_the_panel(explorer, planar, tmp_path, monkeypat
     monkeypatch.undo()
     ex._sliders[0].value = 90.0
     assert ex.error is None and not ex._error_md.visible
+
+
+def test_explorer_reload_spec_redraws_the_beam_shapes(planar, tmp_path):
+    """"reload spec" with thicker rods: the compliance follows the new spec (a direct call)
+    and so do the drawn beam shapes (the mesh sent to viser equals the visual model built
+    from the new spec, and is wider than before); the old spec is put back at the end."""
+    import re
+
+    from stiffkit.viz.geometry import visual_model
+    from stiffkit.viz.viser_backend import object_mesh
+
+    bare = re.sub(r"<visual>.*?</visual>", "", Path(planar.source.path).read_text(), flags=re.S)
+    robot = stiffkit.load_robot(bare, spec=planar.spec.source)  # no visuals: beam shapes
+    ex = Explorer(robot, q=Q_2R, method="vjm", wrench=[1.0, 0, 0, 0, 0, 0])
+    prefix = "/stiffkit/robot/visuals/"
+
+    def widths():
+        return {p: float(np.ptp(h.vertices, axis=0).min()) for p, (_, h) in
+                ex.viewer._nodes.items() if p.startswith(prefix)}
+
+    before = widths()
+    thick = tmp_path / "thick.stiffness.toml"
+    thick.write_text(Path(planar.spec.source).read_text().replace("diameter = 0.005",
+                                                                  "diameter = 0.02"))
+    ex._spec_path = thick
+    try:
+        ex.reload_spec()
+        assert ex.error is None
+        d = stiffkit.deflection(ex.robot, ex.q, [1.0, 0, 0, 0, 0, 0], method="vjm")
+        np.testing.assert_allclose(ex.readout.translation, d.translation, rtol=1e-12)
+        expected = {f"{prefix}{o.name}": o for o in visual_model(ex.robot).geometryObjects}
+        assert set(widths()) == set(expected)
+        for path, obj in expected.items():
+            np.testing.assert_allclose(ex.viewer._nodes[path][1].vertices,
+                                       object_mesh(obj)[0], atol=1e-7)
+        grown = [p for p in before if widths()[p] > 2 * before[p]]
+        assert grown, "no beam shape follows the thicker section"
+        ex._spec_path = Path(planar.spec.source)
+        ex.reload_spec()
+        assert widths() == before
+    finally:
+        ex.close()
 
 
 def test_explorer_actions(explorer, planar):

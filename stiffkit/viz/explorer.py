@@ -452,6 +452,9 @@ class Explorer:
             msg = self.error
             self.update()
             self._show_error(f"{self._spec_path}: {msg}")
+            return
+        self.viewer.set_robot(robot)  # beam shapes follow the new sections
+        self.update()
 
     # ----------------------------------------------------------------- notebook, lifecycle
     def _repr_html_(self) -> str:

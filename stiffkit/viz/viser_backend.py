@@ -304,8 +304,8 @@ class ViserViewer:
         self.server = start_server(port) if server is None else server
         self._finalizer = weakref.finalize(self, stop_server, self.server) if server is None \
             else None
-        self.visual_model = visual_model(robot, beams=beams,
-                                         allow_outside_meshes=allow_outside_meshes)
+        self._visual_options = dict(beams=beams, allow_outside_meshes=allow_outside_meshes)
+        self.visual_model = visual_model(robot, **self._visual_options)
         self._nodes: dict[str, tuple] = {}  # path -> (key, handle)
         self._sent: dict[tuple, np.ndarray] = {}  # (path, property) -> value last sent
         self._touched: set[str] = set()
@@ -383,6 +383,21 @@ class ViserViewer:
             elif hasattr(h, "scale"):
                 out[path] = compose(h.position, h.wxyz, h.scale)
         return out
+
+    def set_robot(self, robot) -> None:
+        """Show ``robot``: the same kinematic model with another spec (the explorer's
+        "reload spec"); the visuals are made again, so beam shapes follow its sections."""
+        if robot.model.nq != self.robot.model.nq or robot.link_names != self.robot.link_names:
+            raise InputError(f"set_robot needs the same model as {self.robot.name!r} (its "
+                             "links and joints); open a new viewer for another robot")
+        prefix = f"{ROOT}/robot/visuals/"
+        for path in [p for p in self._nodes if p.startswith(prefix)]:
+            self._nodes.pop(path)[1].remove()
+            self._sent = {k: v for k, v in self._sent.items() if k[0] != path}
+        self.robot = robot
+        self.visual_model = visual_model(robot, **self._visual_options)
+        for obj in self.visual_model.geometryObjects:
+            self._mesh(f"{prefix}{obj.name}", obj, obj.meshColor)
 
     def display(self, q) -> None:
         """Place the robot at configuration ``q`` [rad or m]."""
