@@ -303,6 +303,45 @@ def test_explorer_reload_spec_redraws_the_beam_shapes(planar, tmp_path):
         ex.close()
 
 
+def test_explorer_stiffest_posture_is_optimize_posture_at_the_current_pose(ur5):
+    """"stiffest posture here": the sliders jump to stiffkit.task.optimize_posture's optimum
+    for the frame's current pose (rotation about its z free); the frame stays where it was
+    (forward kinematics), and the compliance along the tool axis nᵀ C_tt n read from direct
+    cartesian_stiffness calls is the result's value there and its reference value before;
+    a method the search does not take stays in the panel as an error."""
+    from stiffkit.task import optimize_posture
+
+    ex = Explorer(ur5, q=Q_UR5, method="joints", wrench=[0, 0, -50.0, 0, 0, 0])
+    try:
+        q0 = ex.q
+        M0 = stiffkit.KinematicState(ur5, q0).frame_placement("tool0")
+        res = ex.stiffest_posture(starts=4)
+        direct = optimize_posture(ur5, np.array(M0.homogeneous), frame="tool0", free_axis="z",
+                                  objective="compliance", method="joints", reference=q0,
+                                  near=q0, starts=4)
+        np.testing.assert_allclose(res.q, direct.q, atol=1e-12)
+        np.testing.assert_allclose(ex.q, res.q, atol=np.radians(0.05))  # slider step 0.1°
+        M1 = stiffkit.KinematicState(ur5, res.q).frame_placement("tool0")
+        np.testing.assert_allclose(M1.translation, M0.translation, atol=1e-6)
+        np.testing.assert_allclose(M1.rotation[:, 2], M0.rotation[:, 2], atol=1e-6)
+
+        def along_axis(q):
+            C = stiffkit.cartesian_stiffness(ur5, q, frame="tool0").compliance[:3, :3]
+            n = M0.rotation[:, 2]
+            return float(n @ C @ n)
+
+        assert res.value == pytest.approx(along_axis(res.q), rel=1e-9)
+        assert res.reference_value == pytest.approx(along_axis(q0), rel=1e-9)
+        assert res.value <= res.reference_value and ex.posture is res
+        assert ex._posture_md.visible and f"{res.value:.4g} m/N" in ex._posture_md.content
+        ex.set(method="msa")
+        ex._clicked(type("E", (), {"target": type("T", (), {"value": "stiffest posture here"}),
+                                  "client": None})())
+        assert ex.error is not None and "joints or vjm" in ex.error
+    finally:
+        ex.close()
+
+
 def test_explorer_actions(explorer, planar):
     ex = explorer
     ex.set(q=np.radians([30.0, -45.0]))

@@ -13,7 +13,9 @@ The page has one slider per joint (degrees for revolute and continuous joints, m
 prismatic ones, the URDF limits), the method (those the spec allows), the result frame and its
 axes, the load (force [N], moment [N·m] at the frame, a payload [kg] whose weight acts there,
 self-weight), the ghost's exaggeration, and the buttons "copy q", "save scene" (the meshcat
-backend's static HTML), "reset" and "reload spec". Every change recomputes the overlays
+backend's static HTML), "reset", "reload spec" and "stiffest posture here" (the frame stays
+where it is, the rotation about its z axis is free: :meth:`Explorer.stiffest_posture`). Every
+change recomputes the overlays
 (:func:`stiffkit.viz.overlays.build_overlays`, the same as ``stiffkit view``) and the readout
 (:mod:`stiffkit.viz.readout`), and moves the scene's nodes (:mod:`stiffkit.viz.viser_backend`).
 
@@ -135,6 +137,7 @@ class Explorer:
         self.timings: dict[str, float] = {}
         self.updates = 0
         self._meshcat = None
+        self.posture = None
         self.viewer = ViserViewer(robot, port=port)
         self.server = self.viewer.server
         try:
@@ -233,6 +236,9 @@ class Explorer:
             buttons = gui.add_button_group("", ("copy q", "save scene", "reset", "reload spec"))
             buttons.on_click(self._clicked)
             self._q_text = gui.add_text("q", "", disabled=True)
+            task = gui.add_button_group("", ("stiffest posture here",))
+            task.on_click(self._clicked)
+            self._posture_md = gui.add_markdown("", visible=False)
         with gui.add_folder("Readout", order=0):
             self._error_md = gui.add_markdown("", visible=False)
             self._readout_md = gui.add_markdown("")
@@ -371,11 +377,43 @@ class Explorer:
         action = event.target.value
         try:
             {"copy q": self.copy_q, "save scene": lambda: self.save_scene(event.client),
-             "reset": self.reset, "reload spec": self.reload_spec}[action]()
+             "reset": self.reset, "reload spec": self.reload_spec,
+             "stiffest posture here": self.stiffest_posture}[action]()
         except StiffkitError as exc:
             self._show_error(str(exc))
         except Exception as exc:  # pragma: no cover - a dependency failed
             self._show_error(f"internal error ({type(exc).__name__}): {exc}")
+
+    def stiffest_posture(self, **options):
+        """Move to the stiffest posture that keeps the frame where it is: the frame's
+        current world pose is the target, the rotation about its z axis is free (drilling,
+        milling), the objective is the compliance along that axis [m/N]
+        (:func:`stiffkit.task.optimize_posture` with method joints or vjm, the panel's; other
+        ``options`` go to it). The sliders jump to the optimum and the panel states the gain
+        over the posture the explorer started from. Returns the :class:`PostureResult`."""
+        from ..state import KinematicState
+        from ..task import optimize_posture
+
+        method = self._method.value
+        if method not in ("joints", "vjm"):
+            raise InputError(f"the stiffest posture is searched with method joints or vjm; "
+                             f"choose one of them (method is {method!r})")
+        q0, frame = self.q, self._frame.value
+        target = np.array(KinematicState(self.robot, q0, warn_limits=False)
+                          .frame_placement(frame).homogeneous)
+        kw = dict(frame=frame, free_axis="z", objective="compliance", method=method,
+                  reference=q0, near=q0)
+        kw.update(options)
+        res = optimize_posture(self.robot, target, **kw)
+        self._posture_md.content = (
+            f"**stiffest posture** ({res.objective} about {frame} z, {res.method}): "
+            f"{res.value:.4g} {res.unit}, {100 * res.improvement:.1f} % below the "
+            f"{res.reference_value:.4g} {res.unit} where it was; free angle "
+            f"{math.degrees(res.free_angle):+.1f}°, branch {res.branch}")
+        self._posture_md.visible = True
+        self.set(q=res.q)
+        self.posture = res
+        return res
 
     def copy_q(self) -> str:
         """The sliders' configuration as command-line text (``--q-deg=...``), shown in the
