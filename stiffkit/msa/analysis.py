@@ -254,7 +254,7 @@ class Analysis:
                 r[a : a + 6] += t @ force_b
         reactions = np.where(st.support_mask.reshape(-1), r, 0.0)
         for cl in self.dofmap.clusters:
-            lam, *_ = np.linalg.lstsq(cl.rows.T, r[cl.dofs], rcond=None)
+            lam = cl.multipliers(r[cl.dofs])
             reactions[cl.dofs] = 0.0
             for value, label in zip(lam, cl.labels, strict=True):
                 kind, idx, d = label

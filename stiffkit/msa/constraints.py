@@ -1,15 +1,22 @@
-r"""Exact constraints by elimination: supports and rigid joint directions, :math:`u = T q`.
+r"""Exact constraints by elimination: supports, rigid joint directions, rigid offsets, ``u = T q``.
 
 All constraints are homogeneous, :math:`C u = 0`: a support fixes a DOF, a rigid joint
-direction equates a relative motion to zero. Instead of penalty springs they are eliminated:
-the DOFs are split into *masters* (kept, the reduced unknowns ``q``) and *slaves*, which are
-exact linear combinations of masters. Then :math:`K_r = T^T K T`, :math:`f_r = T^T f`.
+direction equates a relative motion to zero, a rigid offset moves a node with another as a
+rigid body. Instead of penalty springs they are eliminated: the DOFs are split into *masters*
+(kept, the reduced unknowns ``q``) and *slaves*, which are exact linear combinations of
+masters. Then :math:`K_r = T^T K T`, :math:`f_r = T^T f`.
 
-Nodes that no rigid joint touches keep their DOFs (a support just removes them). Nodes coupled
-by rigid joint directions form *clusters* of coincident nodes; a Gauss–Jordan elimination on
-each cluster's constraint rows picks the slaves, preferring DOFs of the nodes farthest (in the
-joint graph) from the first node of the cluster, so that ``node_b`` of a joint is the slave and
-its released DOFs remain masters with their own names.
+Nodes that no rigid joint direction or rigid offset touches keep their DOFs (a support just
+removes them). The others form *clusters* (:class:`~.clusters.Cluster`: nodes coupled by
+those constraints, with the supports on them). Each cluster is eliminated along a spanning
+tree, breadth first from its first node, in linear time: the rows of a tree edge (and the
+supports of its child node) are solved for DOFs of the child node by a Gauss–Jordan step with
+complete pivoting on the child's six columns, so the child's row of ``T`` is its parent's
+row times a 6×6 matrix plus the child's own new masters, and ``node_b`` of a joint is the slave
+while its released DOFs remain masters with their own names. Rows the tree leaves over —
+closures of loops, redundant constraints, supports of a second node — are expressed on the
+masters and eliminated together (a small dense elimination, which prefers slaves at the nodes
+farthest from the first node); rows that are then zero are redundant.
 """
 
 from __future__ import annotations
@@ -19,26 +26,11 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from .clusters import Cluster
 from .joints import rigid_rows
+from .tree import PIVOT_TOL, eliminate_cluster
 
-__all__ = ["DofMap", "build_dof_map"]
-
-#: Entries below this (in unit-norm constraint rows) count as zero during elimination [-].
-PIVOT_TOL = 1e-10
-
-
-@dataclass(frozen=True, eq=False)
-class Cluster:
-    """Coincident nodes coupled by rigid joint directions, with their constraint rows.
-
-    ``rows @ u[dofs] = 0``; ``labels[i]`` is ``("support", node, dof)`` or
-    ``("joint", joint_index, local_direction)``.
-    """
-
-    nodes: np.ndarray
-    dofs: np.ndarray
-    rows: np.ndarray
-    labels: tuple
+__all__ = ["Cluster", "DofMap", "PIVOT_TOL", "build_dof_map"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,63 +89,21 @@ def _components(n_nodes: int, edges: list[tuple[int, int]]) -> list[list[int]]:
     return [sorted(g) for g in groups.values()]
 
 
-def _depths(nodes: list[int], edges: list[tuple[int, int]]) -> dict[int, int]:
-    adj: dict[int, list[int]] = {v: [] for v in nodes}
-    for a, b in edges:
-        if a in adj:
-            adj[a].append(b)
-            adj[b].append(a)
-    depth = {nodes[0]: 0}
-    frontier = [nodes[0]]
-    while frontier:
-        nxt = []
-        for v in frontier:
-            for w in adj[v]:
-                if w not in depth:
-                    depth[w] = depth[v] + 1
-                    nxt.append(w)
-        frontier = nxt
-    return depth
-
-
-def _eliminate(rows: np.ndarray, col_blocks: list[np.ndarray]) -> tuple[list[int], np.ndarray]:
-    """Gauss–Jordan elimination with complete pivoting inside each block of columns.
-
-    Blocks are visited in order (preferred slaves first). Returns the slave columns and the
-    reduced rows ``R`` (one per slave, ``R[i, slave_i] = 1`` and 0 at the other slaves).
-    """
-    a = rows.copy()
-    m = a.shape[0]
-    slaves: list[int] = []
-    r = 0
-    for block in col_blocks:
-        free = list(block)
-        while r < m and free:
-            sub = np.abs(a[r:, free])
-            i, j = np.unravel_index(int(np.argmax(sub)), sub.shape)
-            if sub[i, j] <= PIVOT_TOL:
-                break
-            c = free.pop(j)
-            a[[r, r + i]] = a[[r + i, r]]
-            a[r] /= a[r, c]
-            others = np.arange(m) != r
-            a[others] -= np.outer(a[others, c], a[r])
-            a[np.abs(a) < 1e-15] = 0.0
-            slaves.append(c)
-            r += 1
-    return slaves, a[:r]
-
-
 def _rigid_link_rows(r: np.ndarray) -> np.ndarray:
-    """Rows on ``[u_m; u_s]`` of a rigid offset ``r = x_s − x_m``:
-    ``u_s − u_m + [r]× θ_m = 0`` (i.e. ``u_s = u_m + θ_m × r``) and ``θ_s − θ_m = 0``."""
-    rx = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-    rows = np.zeros((6, 12))
-    rows[:3, :3] = -np.eye(3)
-    rows[:3, 3:6] = rx
-    rows[:3, 6:9] = np.eye(3)
-    rows[3:, 3:6] = -np.eye(3)
-    rows[3:, 9:] = np.eye(3)
+    """Rows on ``[u_m; u_s]`` of rigid offsets ``r = x_s − x_m`` (``(3,)`` or ``(n, 3)`` [m]):
+    ``u_s − u_m + [r]× θ_m = 0`` (i.e. ``u_s = u_m + θ_m × r``) and ``θ_s − θ_m = 0``;
+    ``(6, 12)`` or ``(n, 6, 12)``."""
+    r = np.asarray(r, dtype=float)
+    rows = np.zeros((*r.shape[:-1], 6, 12))
+    x, y, z = r[..., 0], r[..., 1], r[..., 2]
+    rows[..., 0, 4], rows[..., 0, 5] = -z, y  # [r]×
+    rows[..., 1, 3], rows[..., 1, 5] = z, -x
+    rows[..., 2, 3], rows[..., 2, 4] = -y, x
+    i = np.arange(3)
+    rows[..., i, i] = -1.0
+    rows[..., i, 6 + i] = 1.0
+    rows[..., 3 + i, 3 + i] = -1.0
+    rows[..., 3 + i, 9 + i] = 1.0
     return rows
 
 
@@ -175,76 +125,64 @@ def build_dof_map(
     Returns
     -------
     DofMap
+        Time and memory linear in the constrained nodes where the constraints form a tree
+        (plus a dense elimination of the rows loops and redundant constraints leave over).
     """
     n_full = 6 * n_nodes
-    rigid = [(j, *rigid_rows(joint)) for j, joint in enumerate(joints)]
-    rigid = [(j, r, d) for j, r, d in rigid if len(d)]
-    edges = [(joints[j].node_a, joints[j].node_b) for j, _, _ in rigid]
-    link_rows = [
-        (m, s, _rigid_link_rows(np.asarray(nodes[s]) - np.asarray(nodes[m])))
-        for m, s in rigid_links
-    ]
-    edges += [(m, s) for m, s, _ in link_rows]
-    groups = _components(n_nodes, edges)
+    support_mask = np.asarray(support_mask, dtype=bool)
+    pairs, rows, counts, labels = [], [], [], []
+    for j, joint in enumerate(joints):
+        r, d = rigid_rows(joint)
+        if len(d):
+            pairs.append((joint.node_a, joint.node_b))
+            rows.append(np.vstack([r, np.zeros((6 - len(d), 12))]))
+            counts.append(len(d))
+            labels.append([("joint", j, int(k)) for k in d])
+    links = np.asarray(rigid_links, dtype=np.int64).reshape(-1, 2)
+    if links.size:
+        xyz = np.asarray(nodes, dtype=float)
+        rows += list(_rigid_link_rows(xyz[links[:, 1]] - xyz[links[:, 0]]))
+        pairs += [tuple(p) for p in links.tolist()]
+        counts += [6] * len(links)
+        labels += [[("rigid", i, k) for k in range(6)] for i in range(len(links))]
+    groups = _components(n_nodes, pairs)
     node_group = np.full(n_nodes, -1)
-    for g, nodes in enumerate(groups):
-        node_group[nodes] = g
+    local = np.full(n_nodes, -1)
+    for g, members in enumerate(groups):
+        node_group[members] = g
+        local[members] = np.arange(len(members))
+    pairs_a = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    rows_a = np.asarray(rows).reshape(-1, 6, 12)
+    counts_a = np.asarray(counts, dtype=np.int64)
+    edge_group = node_group[pairs_a[:, 0]]
+    by_group = np.argsort(edge_group, kind="stable")
+    bounds = np.searchsorted(edge_group[by_group], np.arange(len(groups) + 1))
 
     is_master = ~support_mask.reshape(-1).copy()
     in_cluster = np.repeat(node_group >= 0, 6)
     is_master[in_cluster] = False
-    slave_rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (slave dofs, cols, R)
-    clusters = []
-    for g, nodes in enumerate(groups):
-        local = {v: i for i, v in enumerate(nodes)}
-        dofs = (6 * np.asarray(nodes)[:, None] + np.arange(6)).reshape(-1)
-        rows, labels = [], []
-        for j, r, d in rigid:
-            ja, jb = joints[j].node_a, joints[j].node_b
-            if node_group[ja] != g:
-                continue
-            full = np.zeros((len(d), 6 * len(nodes)))
-            full[:, 6 * local[ja] : 6 * local[ja] + 6] += r[:, :6]
-            full[:, 6 * local[jb] : 6 * local[jb] + 6] += r[:, 6:]
-            rows.append(full)
-            labels += [("joint", j, int(k)) for k in d]
-        for i, (m, s, r) in enumerate(link_rows):
-            if node_group[m] != g:
-                continue
-            full = np.zeros((6, 6 * len(nodes)))
-            full[:, 6 * local[m] : 6 * local[m] + 6] += r[:, :6]
-            full[:, 6 * local[s] : 6 * local[s] + 6] += r[:, 6:]
-            rows.append(full)
-            labels += [("rigid", i, k) for k in range(6)]
-        for v in nodes:
-            for k in np.flatnonzero(support_mask[v]):
-                row = np.zeros((1, 6 * len(nodes)))
-                row[0, 6 * local[v] + k] = 1.0
-                rows.append(row)
-                labels.append(("support", v, int(k)))
-        c = np.vstack(rows)
-        depth = _depths(nodes, [e for e in edges if node_group[e[0]] == g])
-        order = sorted(nodes, key=lambda v: (-depth.get(v, 0), -v))
-        blocks = [np.arange(6 * local[v], 6 * local[v] + 6) for v in order]
-        slaves, reduced = _eliminate(c, blocks)
-        masters = np.setdiff1d(np.arange(6 * len(nodes)), slaves)
-        is_master[dofs[masters]] = True
-        slave_rows.append((dofs[slaves], dofs[masters], -reduced[:, masters]))
-        clusters.append(Cluster(np.asarray(nodes), dofs, c, tuple(labels)))
+    clusters, parts = [], []
+    for g, members in enumerate(groups):
+        es = by_group[bounds[g] : bounds[g + 1]]
+        cluster, T_c, masters = eliminate_cluster(
+            np.asarray(members), local[pairs_a[es]], rows_a[es], counts_a[es],
+            [lab for e in es for lab in labels[e]], support_mask,
+        )
+        is_master[masters] = True
+        clusters.append(cluster)
+        parts.append((cluster.dofs, T_c.tocoo(), masters))
 
     master = np.flatnonzero(is_master)
     red = np.full(n_full, -1)
     red[master] = np.arange(master.size)
     plain = red.copy()
     plain[in_cluster] = -2
-    ri = [master]
-    ci = [np.arange(master.size)]
-    vi = [np.ones(master.size)]
-    for s_dofs, m_dofs, coef in slave_rows:
-        nz = coef != 0
-        ri.append(np.repeat(s_dofs, nz.sum(axis=1)))
-        ci.append(np.broadcast_to(red[m_dofs], coef.shape)[nz])
-        vi.append(coef[nz])
+    outside = master[~in_cluster[master]]
+    ri, ci, vi = [outside], [red[outside]], [np.ones(outside.size)]
+    for dofs, t, masters in parts:
+        ri.append(dofs[t.row])
+        ci.append(red[masters[t.col]])
+        vi.append(t.data)
     T = sp.csr_matrix(
         (np.concatenate(vi), (np.concatenate(ri), np.concatenate(ci))),
         shape=(n_full, master.size),
