@@ -114,30 +114,34 @@ class Analysis:
         With ``dofmap``, a node of a cluster (rigid joint directions, rigid offsets) stands for
         the nodes of its cluster that carry its unknowns, so that what is attached to a slave
         node counts as coupled to them (else the order misses those couplings and the band
-        comes out as wide as the matrix)."""
+        comes out as wide as the matrix). The pairs an edge between two clusters stands for
+        are formed once per pair of clusters (a sparse product), not once per edge."""
         st = self.structure
         joints = np.array([(j.node_a, j.node_b) for j in st.joints], dtype=np.int64)
         edges = np.concatenate([st.elements.connectivity, joints.reshape(-1, 2)])
         if dofmap is None or not dofmap.clusters:
             return edges
-        carries = np.zeros(st.n_nodes, dtype=bool)
+        n = st.n_nodes
+        carries = np.zeros(n, dtype=bool)
         carries[dofmap.master // 6] = True
-        owners: dict[int, np.ndarray] = {}
-        extra = []
-        for cl in dofmap.clusters:
+        group = np.arange(n) + len(dofmap.clusters)  # a node alone, or its cluster
+        own_r, own_c, extra = [np.arange(n) + len(dofmap.clusters)], [np.arange(n)], []
+        for g, cl in enumerate(dofmap.clusters):
             own = cl.nodes[carries[cl.nodes]]
-            for v in cl.nodes:
-                owners[int(v)] = own
-            extra += [(int(own[0]), int(o)) for o in own[1:]]
-        in_cluster = np.zeros(st.n_nodes, dtype=bool)
-        in_cluster[list(owners)] = True
-        touched = in_cluster[edges].any(axis=1)
-        out = [edges[~touched], np.array(extra, dtype=np.int64).reshape(-1, 2)]
-        for a, b in edges[touched]:
-            ea = owners.get(int(a), np.array([a]))
-            eb = owners.get(int(b), np.array([b]))
-            out.append(np.array(np.meshgrid(ea, eb)).reshape(2, -1).T)
-        edges = np.concatenate(out)
+            group[cl.nodes] = g
+            own_r.append(np.full(own.size, g))
+            own_c.append(own)
+            if own.size > 1:
+                extra.append(np.column_stack([np.full(own.size - 1, own[0]), own[1:]]))
+        n_g = n + len(dofmap.clusters)
+        owners = sp.csr_matrix((np.ones(sum(o.size for o in own_c)),
+                                (np.concatenate(own_r), np.concatenate(own_c))), shape=(n_g, n))
+        touched = (group[edges] < len(dofmap.clusters)).any(axis=1)
+        ga, gb = group[edges[touched, 0]], group[edges[touched, 1]]
+        pairs = sp.csr_matrix((np.ones(ga.size), (ga, gb)), shape=(n_g, n_g))
+        cross = (owners.T @ pairs @ owners).tocoo()
+        out = [edges[~touched], *extra, np.column_stack([cross.row, cross.col])]
+        edges = np.concatenate(out).astype(np.int64)
         return edges[edges[:, 0] != edges[:, 1]]
 
     @property

@@ -226,7 +226,13 @@ def assemble_reduced(
         k_rest = element_matrices(structure, rest, None, table)
     else:
         k_rest = k_elements[rest]
-    rows, cols, vals = _triplets_subset(structure, k_rest, rest, itype)
+    joints = structure.joints
+    on_cluster = np.array([plain[6 * j.node_a] == -2 or plain[6 * j.node_b] == -2
+                           for j in joints], dtype=bool)
+    rows, cols, vals = _triplets_subset(structure, k_rest, rest, itype, ~on_cluster)
+    if on_cluster.any():  # springs of joints on clusters: Dᵀ K D, D = Fᵀ (T_b − T_a)
+        lo, hi, v = _cluster_springs(structure, dofmap, np.flatnonzero(on_cluster))
+        out.add(lo.astype(itype), hi.astype(itype), v)
     if rows.size:
         pr, pc = plain[rows], plain[cols]
         fast = (pr >= pc) & (pc >= 0)
@@ -250,14 +256,16 @@ def symmetric_from_lower(low: sp.csc_matrix) -> sp.csc_matrix:
     return (low + low.T - sp.diags(low.diagonal())).tocsc()
 
 
-def _triplets_subset(structure, k_elements, subset, itype):
+def _triplets_subset(structure, k_elements, subset, itype, joints=None):
     """COO triplets (full DOF numbering) of the elements in ``subset`` (``k_elements``: their
-    matrices) and of joint springs."""
+    matrices) and of joint springs (those where the mask ``joints`` is true, all by default)."""
     pairs = [structure.elements.connectivity[subset]]
     mats = [k_elements]
     if structure.joints:
         kj = joint_spring_matrices(structure.joints)
         keep = np.abs(kj).reshape(len(kj), -1).max(axis=1) > 0
+        if joints is not None:
+            keep &= joints
         if keep.any():
             pairs.append(np.array([(j.node_a, j.node_b) for j in structure.joints])[keep])
             mats.append(kj[keep])
@@ -266,3 +274,43 @@ def _triplets_subset(structure, k_elements, subset, itype):
     rows = np.broadcast_to(dofs[:, :, None], vals.shape).reshape(-1)
     cols = np.broadcast_to(dofs[:, None, :], vals.shape).reshape(-1)
     return rows, cols, vals.reshape(-1)
+
+
+def _cluster_springs(structure, dofmap: DofMap, which: np.ndarray):
+    r"""Lower-triangle triplets ``(lo, hi, value)`` of the reduced stiffness of the springs of
+    joints ``which`` (indices into ``structure.joints``) [N/m, N·m/rad].
+
+    A joint's elastic directions stretch by :math:`\delta = F_6^T (u_b - u_a) = D q` with
+    :math:`D = F_6^T (T_b - T_a)`, so its part of :math:`K_r` is :math:`D^T K_{loc} D`: the
+    rank of its elastic directions (one row for a joint spring), not the 144 entries of its
+    12×12 matrix, is multiplied out through the rows of ``T`` (which, in a long chain of rigid
+    offsets and joints, hold every joint upstream)."""
+    m_r, m_c, m_v, k_r, k_c, k_v = [], [], [], [], [], []
+    n_el = 0
+    for j in which:
+        joint = structure.joints[j]
+        k = joint.elastic_matrix
+        el = np.flatnonzero((k != 0).any(axis=0) | (k != 0).any(axis=1))
+        if not el.size:
+            continue
+        t = joint.transform[:, el]  # (6, e): global DOF → each elastic local direction
+        rows = n_el + np.repeat(np.arange(el.size), 6)
+        for node, sign in ((joint.node_b, 1.0), (joint.node_a, -1.0)):
+            m_r.append(rows)
+            m_c.append(np.tile(6 * node + np.arange(6), el.size))
+            m_v.append(sign * t.T.reshape(-1))
+        kr, kc = np.meshgrid(n_el + np.arange(el.size), n_el + np.arange(el.size), indexing="ij")
+        k_r.append(kr.reshape(-1))
+        k_c.append(kc.reshape(-1))
+        k_v.append(k[np.ix_(el, el)].reshape(-1))
+        n_el += el.size
+    n = dofmap.T.shape[0]
+    if not n_el:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)
+    M = sp.csr_matrix((np.concatenate(m_v), (np.concatenate(m_r), np.concatenate(m_c))),
+                      shape=(n_el, n))
+    D = (M @ dofmap.T).tocsr()
+    K = sp.csr_matrix((np.concatenate(k_v), (np.concatenate(k_r), np.concatenate(k_c))),
+                      shape=(n_el, n_el))
+    low = sp.tril(D.T @ (K @ D), format="coo")
+    return low.col, low.row, low.data

@@ -96,13 +96,6 @@ def _pivot_child(rows: np.ndarray) -> tuple[list[int], np.ndarray, np.ndarray]:
     return piv, a, g
 
 
-def _block_triplets(nodes: np.ndarray, blocks: np.ndarray, cols: np.ndarray) -> tuple:
-    """Triplets (local DOF, master, value) of rows of ``T``: ``blocks[i]`` (6 × k) of node
-    ``nodes[i]`` over masters ``cols`` (k)."""
-    i, r, c = np.nonzero(blocks)
-    return 6 * nodes[i] + r, cols[c], blocks[i, r, c]
-
-
 def _concat(parts: list[tuple]) -> tuple:
     if not parts:
         return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)
@@ -112,37 +105,28 @@ def _concat(parts: list[tuple]) -> tuple:
 class _Tree:
     """The state of one cluster's elimination (see the module docstring)."""
 
-    def __init__(self, nodes: np.ndarray, ends: np.ndarray, rows: np.ndarray, m: np.ndarray,
-                 supports: dict):
-        self.nodes, self.ends, self.rows, self.supports = nodes, ends, rows, supports
+    def __init__(self, nodes, ends, rows, m, supports):
+        self.nodes, self.ends, self.rows, self.m, self.supports = nodes, ends, rows, m, supports
         nc = nodes.size
         self.start = np.concatenate([[0], np.cumsum(m)])[:-1]
-        self.m = m
-        # a rigid offset seen from its master: B = I, no pivoting
-        self.plain = (m == 6) & np.all(rows[:, :, 6:] == _I6, axis=(1, 2))
         self.cols: list = [None] * nc
         self.blk: list = [None] * nc
         self.m_full: list[int] = []
         self.m_node: list[int] = []
-        self.s_tree: list[int] = []
-        self.t_parts: list[tuple] = []  # rows of T: (nodes, blocks, cols)
-        self.ct_tree: list[tuple] = []  # transformed rows of pivoted nodes
-        self.ct_left: list[tuple] = []
-        self.g_parts: list[tuple] = []  # G of pivoted nodes (position code, original row, value)
+        self.n_tree = 0  # tree rows so far
+        self.s_tree: list[np.ndarray] = []  # the tree slave of each tree row (local DOF)
+        self.ct: list[tuple] = []  # transformed rows: (position code, local DOF, value)
+        self.g: list[tuple] = []  # G: (position code, original row, value)
         self.left: list[tuple] = []  # leftover rows: (node, other node or -1, (q, 12))
         self.n_left = 0
-        n_rows = int(m.sum()) + sum(ids.size for ids, _ in supports.values())
-        self.same = np.full(n_rows, -1)  # original row → tree position (rows kept as they are)
-        self.same_left = np.full(n_rows, -1)  # original row → leftover position
 
     def node(self, v: int, e: int, p: int) -> None:
-        """Eliminate node ``v`` reached through edge ``e`` from ``p`` (``-1``, ``-1``: the
-        first node)."""
+        """Eliminate node ``v`` reached through edge ``e`` from ``p`` by a Gauss–Jordan step
+        (``-1``, ``-1``: the first node)."""
         blocks, ids = [], []
         if e >= 0:
-            x = self.ends[e, 0]
             rows = self.rows[e, : self.m[e]]
-            blocks.append(rows if x == v else np.hstack([rows[:, 6:], rows[:, :6]]))
+            blocks.append(rows if self.ends[e, 0] == v else np.hstack([rows[:, 6:], rows[:, :6]]))
             ids.append(self.start[e] + np.arange(self.m[e]))
         if v in self.supports:
             sid, ks = self.supports[v]
@@ -160,47 +144,104 @@ class _Tree:
             b[piv, : cp.size] = -red[:nr, 6:] @ bp
             b[piv, cp.size :] = -red[:nr, new]
         b[new, cp.size + np.arange(len(new))] = 1.0
-        cols = np.concatenate([cp, len(self.m_full) + np.arange(len(new))])
-        self.cols[v], self.blk[v] = cols, b
-        self.t_parts.append(_block_triplets(np.array([v]), b[None], cols))
+        self.cols[v] = np.concatenate([cp, len(self.m_full) + np.arange(len(new))])
+        self.blk[v] = b
         self.m_full += [6 * int(self.nodes[v]) + k for k in new]
         self.m_node += [v] * len(new)
         if not q:
             return
         ids = np.concatenate(ids)
         c12 = np.concatenate([6 * v + _AR6, 6 * max(p, 0) + _AR6])
-        n_t = len(self.s_tree)
-        i, j = np.nonzero(red[:nr])
-        self.ct_tree.append((n_t + i, c12[j], red[i, j]))
-        pos = np.concatenate([n_t + np.arange(nr), -1 - (self.n_left + np.arange(q - nr))])
+        pos = np.concatenate([self.n_tree + np.arange(nr),
+                              -1 - (self.n_left + np.arange(q - nr))])
+        i, j = np.nonzero(red)
+        self.ct.append((pos[i], c12[j], red[i, j]))
         i, j = np.nonzero(g)
-        self.g_parts.append((pos[i], ids[j], g[i, j]))
+        self.g.append((pos[i], ids[j], g[i, j]))
         if q > nr:
-            i, j = np.nonzero(red[nr:])
-            self.ct_left.append((self.n_left + i, c12[j], red[nr:][i, j]))
             self.left.append((v, p, red[nr:]))
             self.n_left += q - nr
-        self.s_tree += [6 * v + k for k in piv]
+        self.s_tree.append(6 * v + np.asarray(piv, dtype=np.int64))
+        self.n_tree += nr
 
-    def offsets(self, p: int, vs: list[int], es: list[int]) -> None:
-        """Rigid offsets ``es`` from ``p`` to their slaves ``vs`` (``B = I``): ``T_v = −P T_p``."""
-        vs_a, es_a = np.asarray(vs), np.asarray(es)
-        cp = self.cols[p]
-        blocks = -np.matmul(self.rows[es_a, :, :6], self.blk[p])
-        for v, b in zip(vs, blocks, strict=True):
-            self.cols[v], self.blk[v] = cp, b
-        self.t_parts.append(_block_triplets(vs_a, blocks, cp))
-        ids = (self.start[es_a][:, None] + _AR6).reshape(-1)
-        self.same[ids] = len(self.s_tree) + np.arange(ids.size)
-        self.s_tree += (6 * vs_a[:, None] + _AR6).reshape(-1).tolist()
+    def six(self, vs: np.ndarray, es: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Nodes ``vs`` reached through edges ``es`` of six rows (a rigid offset, a weld):
+        ``B`` (the child's columns) is invertible (unit triangular or orthonormal), all six
+        DOFs of the child are slaves, ``u_v = −B⁻¹ P u_p``. Returns ``X = B⁻¹ P`` (the
+        transformed rows are ``[I | X]``) and ``G = B⁻¹``, ``(n, 6, 6)`` each."""
+        rows = self.rows[es]
+        child_first = (self.ends[es, 0] == vs)[:, None, None]
+        B = np.where(child_first, rows[:, :, :6], rows[:, :, 6:])
+        P = np.where(child_first, rows[:, :, 6:], rows[:, :, :6])
+        plain = np.all(B == _I6, axis=(1, 2))  # a rigid offset seen from its master
+        G = np.broadcast_to(_I6, B.shape).copy()
+        X = P.copy()
+        if not plain.all():
+            G[~plain] = np.linalg.inv(B[~plain])
+            X[~plain] = np.matmul(G[~plain], P[~plain])
+            X[np.abs(X) < 1e-15] = 0.0
+        return X, G
+
+    def six_rows(self, vs, es, ps, pos, X, G) -> None:
+        """The transformed rows ``[I | X]`` and ``G`` of :meth:`six`, tree rows from ``pos``."""
+        r = (pos[:, None] + _AR6).reshape(-1)
+        own = (6 * vs[:, None] + _AR6).reshape(-1)
+        k, i, j = np.nonzero(X)
+        self.ct.append((np.concatenate([r, pos[k] + i]), np.concatenate([own, 6 * ps[k] + j]),
+                        np.concatenate([np.ones(r.size), X[k, i, j]])))
+        k, i, j = np.nonzero(G)
+        self.g.append((pos[k] + i, self.start[es][k] + j, G[k, i, j]))
 
     def loose(self, e: int) -> None:
         """An edge the tree does not use: its rows are left over as they are."""
         m = int(self.m[e])
-        ids = self.start[e] + np.arange(m)
-        self.left.append((int(self.ends[e, 0]), int(self.ends[e, 1]), self.rows[e, :m]))
-        self.same_left[ids] = self.n_left + np.arange(m)
+        rows = self.rows[e, :m]
+        pos = -1 - (self.n_left + np.arange(m))
+        i, j = np.nonzero(rows)
+        x, y = int(self.ends[e, 0]), int(self.ends[e, 1])
+        c12 = np.concatenate([6 * x + _AR6, 6 * y + _AR6])
+        self.ct.append((pos[i], c12[j], rows[i, j]))
+        self.g.append((pos, self.start[e] + np.arange(m), np.ones(m)))
+        self.left.append((x, y, rows))
         self.n_left += m
+
+    def t_triplets(self) -> tuple:
+        """Triplets (local DOF, master, value) of ``T``, nodes that share their masters
+        (``cols``) stacked."""
+        groups: dict[int, list[int]] = {}
+        for v, c in enumerate(self.cols):
+            groups.setdefault(id(c), []).append(v)
+        parts = []
+        for vs in groups.values():
+            blocks = np.stack([self.blk[v] for v in vs])
+            n, r, c = np.nonzero(blocks)
+            parts.append((6 * np.asarray(vs)[n] + r, self.cols[vs[0]][c], blocks[n, r, c]))
+        return _concat(parts)
+
+
+def _bfs(ends: np.ndarray, nc: int):
+    """Breadth-first spanning tree from node 0: the order, each node's edge to its parent and
+    parent (``-1`` at node 0), its depth, and which edges the tree uses."""
+    adj: list[list[int]] = [[] for _ in range(nc)]
+    pairs = ends.tolist()
+    for e, (x, y) in enumerate(pairs):
+        adj[x].append(e)
+        adj[y].append(e)
+    depth = [-1] * nc
+    via = [-1] * nc
+    parent = [-1] * nc
+    depth[0] = 0
+    order = [0]
+    for p in order:  # grows while it is read
+        for e in adj[p]:
+            x, y = pairs[e]
+            w = y if x == p else x
+            if depth[w] < 0:
+                depth[w], via[w], parent[w] = depth[p] + 1, e, p
+                order.append(w)
+    tree = np.zeros(len(pairs), dtype=bool)
+    tree[[e for e in via if e >= 0]] = True
+    return order, np.asarray(via), np.asarray(parent), np.asarray(depth), tree
 
 
 def eliminate_cluster(nodes: np.ndarray, ends: np.ndarray, rows: np.ndarray, m: np.ndarray,
@@ -231,33 +272,31 @@ def eliminate_cluster(nodes: np.ndarray, ends: np.ndarray, rows: np.ndarray, m: 
         ks = np.flatnonzero(support_mask[nodes[i]])
         supports[int(i)] = (len(labels) + np.arange(ks.size), ks)
         labels += [("support", int(nodes[i]), int(k)) for k in ks]
+    order, via, parent, depth, tree = _bfs(ends, nc)
     t = _Tree(nodes, ends, rows, m, supports)
-    adj: list[list[int]] = [[] for _ in range(nc)]
-    for e, (x, y) in enumerate(ends.tolist()):
-        adj[x].append(e)
-        adj[y].append(e)
-    depth = np.full(nc, -1)
-    tree = np.zeros(len(ends), dtype=bool)
-    depth[0] = 0
-    t.node(0, -1, -1)
-    order = [0]
-    for p in order:  # breadth first; grows while it is read
-        fast_v, fast_e = [], []
-        for e in adj[p]:
-            x, y = int(ends[e, 0]), int(ends[e, 1])
-            w = y if x == p else x
-            if depth[w] >= 0:
-                continue
-            depth[w] = depth[p] + 1
-            tree[e] = True
-            order.append(w)
-            if x == p and t.plain[e] and w not in supports:
-                fast_v.append(w)
-                fast_e.append(e)
-            else:
-                t.node(w, e, p)
-        if fast_v:
-            t.offsets(p, fast_v, fast_e)
+    # nodes reached through six rows (rigid offsets, welds) without supports: T_v = −X_v T_p
+    six = np.zeros(nc, dtype=bool)
+    six[1:] = m[via[1:]] == 6
+    six[list(supports)] = False
+    fast = np.flatnonzero(six)
+    X, G = t.six(fast, via[fast])
+    which = np.full(nc, -1)
+    which[fast] = np.arange(fast.size)
+    pos = np.full(nc, -1)
+    cols, blk = t.cols, t.blk
+    for v in order:
+        k = which[v]
+        if k >= 0:
+            p = parent[v]
+            pos[v] = t.n_tree
+            t.n_tree += 6
+            t.s_tree.append(6 * v + _AR6)
+            cols[v] = cols[p]
+            blk[v] = -X[k] @ blk[p]
+        else:
+            t.node(v, int(via[v]), int(parent[v]))
+    if fast.size:
+        t.six_rows(fast, via[fast], parent[fast], pos[fast], X, G)
     for e in np.flatnonzero(~tree):
         t.loose(int(e))
     # the rows left over, on the masters, eliminated together
@@ -266,9 +305,9 @@ def eliminate_cluster(nodes: np.ndarray, ends: np.ndarray, rows: np.ndarray, m: 
     i0 = 0
     for x, y, r in t.left:
         q = r.shape[0]
-        L[i0 : i0 + q, t.cols[x]] += r[:, :6] @ t.blk[x]
+        L[i0 : i0 + q, cols[x]] += r[:, :6] @ blk[x]
         if y >= 0:
-            L[i0 : i0 + q, t.cols[y]] += r[:, 6:] @ t.blk[y]
+            L[i0 : i0 + q, cols[y]] += r[:, 6:] @ blk[y]
         i0 += q
     m_node = np.asarray(t.m_node, dtype=np.int64)
     m_full = np.asarray(t.m_full, dtype=np.int64)
@@ -276,7 +315,7 @@ def eliminate_cluster(nodes: np.ndarray, ends: np.ndarray, rows: np.ndarray, m: 
     if t.n_left:
         prefer = sorted(set(t.m_node), key=lambda v: (-depth[v], -int(nodes[v])))
         slaves, R = eliminate(L, [np.flatnonzero(m_node == v) for v in prefer])
-    tr, tc, tv = _concat(t.t_parts)
+    tr, tc, tv = t.t_triplets()
     T = sp.csr_matrix((tv, (tr, tc)), shape=(6 * nc, n_m))
     keep = np.setdiff1d(np.arange(n_m), slaves)
     if slaves:
@@ -293,24 +332,17 @@ def _cluster(t: _Tree, nodes, labels, L, slaves, m_node, m_full) -> Cluster:
     ends, rows = t.ends, t.rows
     cols12 = np.concatenate([6 * ends[:, :1] + _AR6, 6 * ends[:, 1:] + _AR6], axis=1)
     e, i, j = np.nonzero(rows)  # (rows past m[e] are zero)
-    orig_r, orig_c, orig_v = t.start[e] + i, cols12[e, j], rows[e, i, j]
-    if t.supports:
-        sr = np.concatenate([ids for ids, _ in t.supports.values()])
-        sc = np.concatenate([6 * v + ks for v, (_, ks) in t.supports.items()])
-        orig_r = np.concatenate([orig_r, sr])
-        orig_c = np.concatenate([orig_c, sc])
-        orig_v = np.concatenate([orig_v, np.ones(sr.size)])
-    n_tree = len(t.s_tree)
-    pos = np.where(t.same >= 0, t.same, np.where(t.same_left >= 0, n_tree + t.same_left, -1))
-    kept = pos[orig_r] >= 0  # rows that are their own transformed rows
-    ct = _concat(t.ct_tree + [(n_tree + r, c, v) for r, c, v in t.ct_left]
-                 + [(pos[orig_r[kept]], orig_c[kept], orig_v[kept])])
-    same = np.flatnonzero(pos >= 0)
-    g = _concat(t.g_parts + [(pos[same], same, np.ones(same.size))])
+    orig = [(t.start[e] + i, cols12[e, j], rows[e, i, j])]
+    for v, (ids, ks) in t.supports.items():
+        orig.append((ids, 6 * v + ks, np.ones(ks.size)))
+    n_tree = t.n_tree
+    ct, g = _concat(t.ct), _concat(t.g)
+    ct = (np.where(ct[0] < 0, n_tree - 1 - ct[0], ct[0]), ct[1], ct[2])  # leftover after tree
     g = (np.where(g[0] < 0, n_tree - 1 - g[0], g[0]), g[1], g[2])
+    s_tree = np.concatenate(t.s_tree) if t.s_tree else _NONE
     s_left = 6 * m_node[slaves] + m_full[slaves] % 6
     solve = _TreeSolve(n_rows=len(labels), n_dofs=6 * nodes.size, n_tree=n_tree, ct=ct, g=g,
-                       s_tree=np.asarray(t.s_tree, dtype=np.int64),
-                       s_left=np.asarray(s_left, dtype=np.int64), l_left=L[:, slaves])
+                       s_tree=s_tree, s_left=np.asarray(s_left, dtype=np.int64),
+                       l_left=L[:, slaves])
     dofs = (6 * nodes[:, None] + _AR6).reshape(-1)
-    return Cluster(nodes, dofs, tuple(labels), (orig_r, orig_c, orig_v), solve)
+    return Cluster(nodes, dofs, tuple(labels), _concat(orig), solve)
