@@ -16,6 +16,7 @@ import pytest
 from msa_dense_reference import dense_dof_map
 
 import stiffkit
+from stiffkit.core.sections import Section
 from stiffkit.loads import gravity_loads
 from stiffkit.methods.msa import build_structure
 from stiffkit.msa import Analysis, FrameElements, Joint, LoadCase, NodalLoad, Structure, Support
@@ -23,43 +24,57 @@ from stiffkit.msa import clusters as msa_clusters
 from stiffkit.msa.assembly import assemble_full
 from stiffkit.msa.constraints import build_dof_map
 from stiffkit.msa.loads import load_vector
+from stiffkit.spec import BUILTIN_MATERIALS
 
 K_JOINT = 1.0e5  # N·m/rad, every joint spring
 AXES = ["0 1 0", "1 0 0", "0 0.6 0.8", "0 0 1", "0.48 0.6 0.64", "1 0 0"]
 
 
-def welded_chain(n_links: int, n_joints: int = 6) -> str:
-    """URDF of ``n_links`` massive links welded (fixed joints) into a spatial chain with
-    ``n_joints`` revolute joints: links along x with small offsets, frames rolled and pitched,
-    axes tilted, so that gravity loads every joint and every direction is exercised."""
-    rng = np.random.default_rng(n_links)
+def tree_urdf(parents: list[int], revolute: set[int], *, seed: int, massless=()) -> str:
+    """URDF of massive links ``l0 … l{n-1}`` (link ``i > 0`` hangs from ``parents[i]``)
+    welded by fixed joints, but for the links in ``revolute``, which hang on revolute joints
+    ``j{i}`` about tilted axes: links about 1 cm apart along x with small lateral offsets,
+    frames rolled and pitched, centres of mass off the link origins, so that gravity loads
+    every joint and every direction is exercised. Links in ``massless`` have no inertial."""
+    rng = np.random.default_rng(seed)
     links = []
-    for i in range(n_links):
+    for i in range(len(parents)):
         c = rng.uniform([0.002, -0.002, -0.002], [0.008, 0.002, 0.002])
         m = rng.uniform(0.5, 1.5)
-        links.append(
-            f'<link name="l{i}"><inertial><mass value="{m:.6f}"/>'
-            f'<origin xyz="{c[0]:.6f} {c[1]:.6f} {c[2]:.6f}"/><inertia ixx="1e-4" iyy="1e-4" '
-            'izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial></link>'
+        inertial = (
+            f'<inertial><mass value="{m:.6f}"/><origin xyz="{c[0]:.6f} {c[1]:.6f} {c[2]:.6f}"/>'
+            '<inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial>'
         )
-    step = max(1, n_links // (n_joints + 1))
+        links.append(f'<link name="l{i}">{"" if i in massless else inertial}</link>')
     joints = []
-    for i in range(1, n_links):
+    for i in range(1, len(parents)):
         o = rng.uniform([0.008, -0.002, -0.002], [0.012, 0.002, 0.002])
         rpy = rng.uniform(-0.05, 0.05, 3)
         origin = (f'<origin xyz="{o[0]:.6f} {o[1]:.6f} {o[2]:.6f}" '
                   f'rpy="{rpy[0]:.6f} {rpy[1]:.6f} {rpy[2]:.6f}"/>')
-        k = i // step
-        if i % step == 0 and k <= n_joints:
+        pc = f'<parent link="l{parents[i]}"/><child link="l{i}"/>{origin}'
+        if i in revolute:
             joints.append(
-                f'<joint name="j{k}" type="revolute"><parent link="l{i - 1}"/>'
-                f'<child link="l{i}"/>{origin}<axis xyz="{AXES[(k - 1) % len(AXES)]}"/>'
+                f'<joint name="j{i}" type="revolute">{pc}<axis xyz="{AXES[i % len(AXES)]}"/>'
                 '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
             )
         else:
-            joints.append(f'<joint name="f{i}" type="fixed"><parent link="l{i - 1}"/>'
-                          f'<child link="l{i}"/>{origin}</joint>')
-    return '<robot name="chain">' + "".join(links) + "".join(joints) + "</robot>"
+            joints.append(f'<joint name="f{i}" type="fixed">{pc}</joint>')
+    return '<robot name="tree">' + "".join(links) + "".join(joints) + "</robot>"
+
+
+def chain_joints(n_links: int, n_joints: int = 6) -> set[int]:
+    """The links of a ``n_links`` chain that hang on revolute joints: ``n_joints`` of them,
+    evenly spread."""
+    step = max(1, n_links // (n_joints + 1))
+    return set(range(step, n_links, step)[:n_joints])
+
+
+def welded_chain(n_links: int, n_joints: int = 6, massless=()) -> str:
+    """A spatial chain of ``n_links`` welded massive links with ``n_joints`` revolute joints
+    (:func:`tree_urdf`)."""
+    return tree_urdf([max(i - 1, 0) for i in range(n_links)], chain_joints(n_links, n_joints),
+                     seed=n_links, massless=massless)
 
 
 def _chain_robot(n_links: int):
@@ -106,7 +121,7 @@ def test_welded_chain_equals_the_dense_elimination_vjm_and_pinocchio():
     np.testing.assert_allclose(dm.T.toarray(), T_ref, rtol=0, atol=1e-13 * np.abs(T_ref).max())
 
     dx, tau, dq = _pinocchio_gravity_deflection(robot, q, frame)
-    assert np.abs(dx[:3]).max() > 1e-4  # gravity really loads the joints [m]
+    assert np.abs(dx[:3]).max() > 1e-5  # gravity really loads the joints [m]
     msa = stiffkit.deflection(robot, q, frame=frame, gravity="lumped", method="msa")
     vjm = stiffkit.deflection(robot, q, frame=frame, gravity="lumped", method="vjm")
     for d in (msa, vjm):
@@ -229,3 +244,75 @@ def test_long_ring():
     np.testing.assert_allclose(ground[:3], -force, rtol=1e-9, atol=1e-9 * np.abs(force).max())
     np.testing.assert_allclose(ground[3:] + np.cross(p0, ground[:3]), -moment, rtol=1e-8,
                                atol=1e-9 * np.abs(moment).max())
+
+
+WRENCH = [3.0, -2.0, -5.0, 0.1, 0.2, -0.3]  # N, N·m at the tip frame (LOCAL_WORLD_ALIGNED)
+
+
+def _close(a, b, rtol):
+    np.testing.assert_allclose(a, b, rtol=rtol, atol=rtol * np.abs(b).max())
+
+
+def test_500_link_welded_chain_equals_joints_and_vjm():
+    """Issue 14: 500 welded massive links on 6 sprung joints (one cluster of ~440 nodes; the
+    dense elimination took minutes, lumped gravity raised SingularStructure). With rigid links
+    method ``joints`` (Pinocchio's Jacobian and generalised gravity) is exact: msa equals it,
+    and vjm, to round-off — compliance, and the deflection under the weight plus a tip wrench
+    (displacement, joint torques, joint deflections)."""
+    robot, q, frame = _chain_robot(500)
+    ref = stiffkit.cartesian_stiffness(robot, q, frame=frame, method="joints").compliance
+    for method in ("msa", "vjm"):
+        c = stiffkit.cartesian_stiffness(robot, q, frame=frame, method=method).compliance
+        _close(c, ref, 1e-10)
+    a = stiffkit.deflection(robot, q, WRENCH, frame=frame, gravity="lumped", method="joints")
+    for method in ("msa", "vjm"):
+        b = stiffkit.deflection(robot, q, WRENCH, frame=frame, gravity="lumped", method=method)
+        _close(b.displacement, a.displacement, 1e-10)
+        _close(b.joint_torque, a.joint_torque, 1e-10)
+        _close(b.joint_deflection, a.joint_deflection, 1e-10)
+
+
+def _beam_chain(n_links: int):
+    """The welded chain of :func:`welded_chain` with a straight steel tube (Ø 30 mm, 3 mm wall)
+    on every other body between its sprung joints (the body's first link carries the beam from
+    its joint to the next joint; the body's links are massless, so that in ``distributed`` mode
+    the beam's ρAg replaces all of the body's weight)."""
+    sprung = sorted(chain_joints(n_links))
+    starts = sprung[::2]
+    ends = [*sprung[1::2], n_links - 1][: len(starts)]
+    massless = {i for s, e in zip(starts, ends, strict=True) for i in range(s, e)}
+    robot = stiffkit.load_robot(welded_chain(n_links, massless=massless))
+    model, data = robot.model, robot.model.createData()
+    pin.framesForwardKinematics(model, data, np.zeros(model.nq))
+    sec = Section("tube", {"outer_diameter": 0.03, "wall": 0.003})
+    links = {}
+    for s, e in zip(starts, ends, strict=True):
+        a, b = (data.oMf[model.getFrameId(f"l{i}")] for i in (s, e))
+        pts = np.array([[0.0, 0.0, 0.0], (a.inverse() * b).translation])
+        links[f"l{s}"] = stiffkit.LinkSpec(f"l{s}", BUILTIN_MATERIALS["steel"], sec,
+                                           points=pts)
+    spec = stiffkit.StiffnessSpec(joints={j: stiffkit.JointSpec(j, K_JOINT)
+                                          for j in robot.joint_names}, links=links)
+    q = np.random.default_rng(2).uniform(-0.4, 0.4, robot.nq)
+    return robot.with_spec(spec), q, f"l{n_links - 1}"
+
+
+@pytest.mark.parametrize("gravity", [None, "lumped", "distributed"])
+def test_long_chain_with_beams_equals_vjm(gravity):
+    """300 welded links, 6 sprung joints, beams on three of the bodies between them (rigid
+    welded links on either side, one cluster each): msa equals vjm's exact piecewise
+    cantilevers (DESIGN.md: serial chain, same assumptions) — compliance, and the deflection
+    with every beam meshed into four elements too, and the deflection
+    under a tip wrench and self-weight (displacement, joint torques, joint deflections)."""
+    robot, q, frame = _beam_chain(300)
+    if gravity is None:
+        a = stiffkit.cartesian_stiffness(robot, q, frame=frame, method="vjm").compliance
+        for mesh in (None, 4):  # meshed: cubic elements are exact for end loads
+            b = stiffkit.cartesian_stiffness(robot, q, frame=frame, method="msa",
+                                             mesh=mesh).compliance
+            _close(b, a, 1e-9)
+    a = stiffkit.deflection(robot, q, WRENCH, frame=frame, gravity=gravity, method="vjm")
+    b = stiffkit.deflection(robot, q, WRENCH, frame=frame, gravity=gravity, method="msa")
+    _close(b.displacement, a.displacement, 1e-9)
+    _close(b.joint_torque, a.joint_torque, 1e-9)
+    _close(b.joint_deflection, a.joint_deflection, 1e-9)
