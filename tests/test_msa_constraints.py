@@ -316,3 +316,58 @@ def test_long_chain_with_beams_equals_vjm(gravity):
     _close(b.displacement, a.displacement, 1e-9)
     _close(b.joint_torque, a.joint_torque, 1e-9)
     _close(b.joint_deflection, a.joint_deflection, 1e-9)
+
+
+def _branched(trunk: int, branch: int, n_branches: int = 3):
+    """A tree: a welded trunk of ``trunk`` links with two sprung joints, then ``n_branches``
+    welded branches of ``branch`` links from the trunk's last link, two sprung joints on
+    each (:func:`tree_urdf`). Returns the robot, a posture and every branch's last link."""
+    parents = [0, *range(trunk - 1)]
+    revolute = {trunk // 3, 2 * trunk // 3}
+    tips = []
+    for _ in range(n_branches):
+        first = len(parents)
+        parents += [trunk - 1] + list(range(first, first + branch - 1))
+        revolute |= {first + 1, first + branch // 2}
+        tips.append(f"l{first + branch - 1}")
+    robot = stiffkit.load_robot(tree_urdf(parents, revolute, seed=len(parents)))
+    spec = stiffkit.StiffnessSpec(joints={j: stiffkit.JointSpec(j, K_JOINT)
+                                          for j in robot.joint_names})
+    q = np.random.default_rng(3).uniform(-0.4, 0.4, robot.nq)
+    return robot.with_spec(spec), q, tips
+
+
+def test_branched_tree_equals_the_dense_elimination_and_pinocchio():
+    """A branched tree of welded links (trunk and three branches, eight sprung joints): the
+    tree elimination's masters and T equal the dense elimination's; at the end of each branch
+    msa equals Pinocchio's ``J K⁻¹ (−g(q))`` (every branch's weight loads the trunk's joints)
+    and its joint torques ``−g(q)``."""
+    robot, q, tips = _branched(8, 6)
+    rs, _ = _loaded_structure(robot, q, tips[0])
+    s = rs.structure
+    dm = build_dof_map(s.n_nodes, s.joints, s.support_mask, s.rigid_links, s.nodes)
+    T_ref, master_ref, _ = dense_dof_map(s)
+    np.testing.assert_array_equal(dm.master, master_ref)
+    np.testing.assert_allclose(dm.T.toarray(), T_ref, rtol=0, atol=1e-13 * np.abs(T_ref).max())
+    for frame in tips:
+        dx, tau, dq = _pinocchio_gravity_deflection(robot, q, frame)
+        assert np.abs(dx[:3]).max() > 1e-5  # [m]
+        d = stiffkit.deflection(robot, q, frame=frame, gravity="lumped", method="msa")
+        _close(d.displacement, dx, 1e-10)
+        _close(d.joint_torque, tau, 1e-10)
+        _close(d.joint_deflection, dq, 1e-10)
+
+
+def test_long_branched_tree_equals_joints():
+    """Three branches of 150 welded links on a 60-link trunk: msa equals method ``joints``
+    (exact with rigid links) at every branch's end — compliance and the deflection under the
+    weight plus a tip wrench."""
+    robot, q, tips = _branched(60, 150)
+    for frame in tips:
+        a = stiffkit.cartesian_stiffness(robot, q, frame=frame, method="joints").compliance
+        b = stiffkit.cartesian_stiffness(robot, q, frame=frame, method="msa").compliance
+        _close(b, a, 1e-10)
+    a = stiffkit.deflection(robot, q, WRENCH, frame=tips[1], gravity="lumped", method="joints")
+    b = stiffkit.deflection(robot, q, WRENCH, frame=tips[1], gravity="lumped", method="msa")
+    _close(b.displacement, a.displacement, 1e-10)
+    _close(b.joint_torque, a.joint_torque, 1e-10)
