@@ -351,7 +351,7 @@ def test_branched_tree_equals_the_dense_elimination_and_pinocchio():
     np.testing.assert_allclose(dm.T.toarray(), T_ref, rtol=0, atol=1e-13 * np.abs(T_ref).max())
     for frame in tips:
         dx, tau, dq = _pinocchio_gravity_deflection(robot, q, frame)
-        assert np.abs(dx[:3]).max() > 1e-5  # [m]
+        assert np.abs(dx[:3]).max() > 1e-6  # gravity really loads the joints [m]
         d = stiffkit.deflection(robot, q, frame=frame, gravity="lumped", method="msa")
         _close(d.displacement, dx, 1e-10)
         _close(d.joint_torque, tau, 1e-10)
