@@ -34,11 +34,13 @@ _I6 = np.eye(6)
 _NONE = np.zeros(0, dtype=np.int64)
 
 
-def eliminate(rows: np.ndarray, col_blocks: list[np.ndarray]) -> tuple[list[int], np.ndarray]:
+def eliminate(rows: np.ndarray, col_blocks: list[np.ndarray], *,
+              all_rows: bool = False) -> tuple[list[int], np.ndarray]:
     """Gauss–Jordan elimination with complete pivoting inside each block of columns.
 
     Blocks are visited in order (preferred slaves first). Returns the slave columns and the
-    reduced rows ``R`` (one per slave, ``R[i, slave_i] = 1`` and 0 at the other slaves).
+    reduced rows ``R`` (one per slave, ``R[i, slave_i] = 1`` and 0 at the other slaves);
+    ``all_rows``: then the rows left with no pivot too (all of ``rows``, transformed).
     """
     a = rows.copy()
     m = a.shape[0]
@@ -59,7 +61,7 @@ def eliminate(rows: np.ndarray, col_blocks: list[np.ndarray]) -> tuple[list[int]
             a[np.abs(a) < 1e-15] = 0.0
             slaves.append(c)
             r += 1
-    return slaves, a[:r]
+    return slaves, a if all_rows else a[:r]
 
 
 def _pivot_child(rows: np.ndarray) -> tuple[list[int], np.ndarray, np.ndarray]:
@@ -67,33 +69,13 @@ def _pivot_child(rows: np.ndarray) -> tuple[list[int], np.ndarray, np.ndarray]:
 
     ``rows`` is ``(q, 12)``: the node's six DOFs, then its parent's. Returns the pivot columns
     (the node's slaves, in row order), the transformed rows ``G @ rows`` (pivot rows first,
-    each 1 at its pivot and 0 at the other pivots; then the rows left with no pivot) and ``G``.
-    The same pivots as :func:`eliminate` would choose on this node's columns.
+    each 1 at its pivot and 0 at the other pivots; then the rows left with no pivot) and ``G``
+    (the same steps on ``[rows | I]``). The same pivots as :func:`eliminate` would choose on
+    this node's columns.
     """
     q = rows.shape[0]
-    a = rows.copy()
-    g = np.eye(q)
-    free = list(range(6))
-    piv: list[int] = []
-    while len(piv) < q and free:
-        r = len(piv)
-        sub = np.abs(a[r:, free])
-        i, j = np.unravel_index(int(np.argmax(sub)), sub.shape)
-        if sub[i, j] <= PIVOT_TOL:
-            break
-        c = free.pop(j)
-        a[[r, r + i]] = a[[r + i, r]]
-        g[[r, r + i]] = g[[r + i, r]]
-        s = a[r, c]
-        a[r] /= s
-        g[r] /= s
-        others = np.arange(q) != r
-        f = a[others, c]
-        a[others] -= np.outer(f, a[r])
-        g[others] -= np.outer(f, g[r])
-        a[np.abs(a) < 1e-15] = 0.0
-        piv.append(c)
-    return piv, a, g
+    piv, a = eliminate(np.hstack([rows, np.eye(q)]), [_AR6], all_rows=True)
+    return piv, a[:, :12], a[:, 12:]
 
 
 def _concat(parts: list[tuple]) -> tuple:
