@@ -13,7 +13,6 @@ import io
 import math
 import socket
 import sys
-
 from pathlib import Path
 
 import numpy as np
