@@ -26,6 +26,7 @@ __all__ = [
     "LoadedInstability",
     "LoadedNotConverged",
     "NotImplementedMethod",
+    "MissingInertia",
     "MissingExtra",
     "JointLimitWarning",
     "ClosureIgnoredWarning",
@@ -136,6 +137,11 @@ class LoadedNotConverged(StiffkitError):
 
 class NotImplementedMethod(StiffkitError):
     """A method or option that is specified but not implemented yet."""
+
+
+class MissingInertia(StiffkitError):
+    """A modal computation needs inertia that the model does not have (a joint that moves no
+    mass: its mass matrix is singular)."""
 
 
 class MissingExtra(StiffkitError, ImportError):

@@ -33,7 +33,7 @@ import pinocchio as pin
 
 from .core.beams import beam_frame_rotation, cantilever_compliance, default_y_axis
 from .core.compliance import psd_factor
-from .errors import SpecError, UrdfError
+from .errors import InputError, SpecError, UrdfError
 from .link_matrix import matrix_element, matrix_links
 from .model_checks import check_rotational_inertia, urdf_inertial
 from .robot import Robot
@@ -266,12 +266,24 @@ def _truncate(points: np.ndarray, target: np.ndarray) -> np.ndarray:
     return np.vstack([points[: s + 1], a + t * (b - a)])
 
 
+def _subdivide(points: np.ndarray, pieces: int) -> np.ndarray:
+    """The polyline with every segment cut into ``pieces`` equal parts."""
+    if pieces == 1:
+        return points
+    t = np.arange(pieces)[:, None] / pieces
+    inner = [a + t * (b - a) for a, b in zip(points[:-1], points[1:], strict=True)]
+    return np.vstack([*inner, points[-1:]])
+
+
 def _segments(robot: Robot, link: str, joint_id: int, target: np.ndarray,
-              cuts=()) -> list[Element]:
+              cuts=(), subdivisions: int = 1) -> list[Element]:
     spec = robot.spec.links[link]
     mat, sec = spec.material, spec.section
     shear = sec.shear_coefficients(mat.poisson_ratio) if spec.shear else None
     pts = _truncate(_insert_cuts(centre_line(robot, link), cuts), target)
+    if subdivisions > 1:
+        keep = np.r_[True, np.linalg.norm(np.diff(pts, axis=0), axis=1) >= _MIN_LENGTH]
+        pts = _subdivide(pts[keep], subdivisions)
     out = []
     for s in range(len(pts) - 1):
         a, b = pts[s], pts[s + 1]
@@ -311,15 +323,21 @@ def _bearing(robot: Robot, joint_id: int) -> Element | None:
 
 
 @lru_cache(maxsize=256)
-def compliant_elements(robot: Robot, frame: str, split_at_masses: bool = False
-                       ) -> tuple[Element, ...]:
+def compliant_elements(robot: Robot, frame: str, split_at_masses: bool = False,
+                       subdivisions: int = 1) -> tuple[Element, ...]:
     """The bearing and link elements that carry load to ``frame``, base first.
 
     Geometry only (joint frames), so the result is cached per robot and frame.
     ``split_at_masses`` also splits beam segments at the points nearest to the centres of mass
     of the links on the same joint (pieces in series: the compliance at ``frame`` is unchanged),
     so that a lumped mass can ride on the right piece (loaded mode with gravity).
+    ``subdivisions`` cuts every segment (after those splits) into that many equal pieces, again
+    in series with the compliance at ``frame`` unchanged: the nodes of a beam that carries its
+    own mass (:mod:`stiffkit.modal`).
     """
+    if isinstance(subdivisions, bool) or not isinstance(subdivisions, (int, np.integer)) \
+            or subdivisions < 1:
+        raise InputError(f"subdivisions must be a positive integer, got {subdivisions!r}")
     if robot.spec is None:
         return ()
     model = robot.model
@@ -344,7 +362,7 @@ def compliant_elements(robot: Robot, frame: str, split_at_masses: bool = False
             cuts = tuple(np.array(Y.lever) for Y, j in link_inertias(robot).values()
                          if j == jid and Y.mass > 0.0)
         for link in links_here:
-            out.extend(_segments(robot, link, jid, target, cuts))
+            out.extend(_segments(robot, link, jid, target, cuts, int(subdivisions)))
         if jid in matrix_links(robot):  # a 6x6 from CAD/FEA (stiffkit.link_matrix)
             e = matrix_element(robot, matrix_links(robot)[jid], target)
             out.extend(() if e is None else (e,))

@@ -12,6 +12,8 @@ A spec is a TOML file, by default ``<robot>.stiffness.toml`` next to the URDF::
     tilt = 5.0e6                    # N·m/rad about the two axes normal to the joint axis
     radial = 1.0e8                  # N/m normal to the axis
     axial = 1.0e8                   # N/m along the axis
+    rotor_inertia = 1.2e-4          # optional (modal): motor rotor inertia [kg·m²]
+    gear_ratio = 100.0              # optional (modal): motor turns per joint turn [-]
 
     [links.upper_arm_link]
     material = "aluminium"
@@ -36,6 +38,11 @@ A spec is a TOML file, by default ``<robot>.stiffness.toml`` next to the URDF::
     frame_b = "platform_s1"
     type = "spherical"              # weld | revolute | spherical
     axis = [0, 0, 1]                # revolute only: the axis in frame_a [-]
+
+    [damping]                       # optional (modal): one of
+    ratio = 0.03                    # modal damping ratio(s) [-]: one for all, or [z1, z2, ...]
+    # alpha = 2.0                   # or Rayleigh C = alpha M + beta K: alpha [1/s] ...
+    # beta = 1.0e-5                 # ... and beta [s]
 
 Rigid is TOML's ``inf`` (the string ``"inf"`` is accepted too). The file parses into frozen
 dataclasses that validate themselves, so a spec built in Python goes through the same checks.
@@ -66,6 +73,7 @@ __all__ = [
     "LinkSpec",
     "LinkMatrix",
     "Closure",
+    "DampingSpec",
     "StiffnessSpec",
     "load_spec",
     "parse_stiffness",
@@ -77,9 +85,10 @@ CLOSURE_TYPES = ("weld", "revolute", "spherical")
 #: Finite stiffness values accepted [N·m/rad, N/m]: far beyond any physical spring, and narrow
 #: enough that compliances 1/k, their sums and products with lever arms stay finite.
 STIFFNESS_RANGE = (1.0e-30, 1.0e30)
-_JOINT_KEYS = ("stiffness", "tilt", "radial", "axial")
+_JOINT_KEYS = ("stiffness", "tilt", "radial", "axial", "rotor_inertia", "gear_ratio")
 _LINK_KEYS = ("material", "section", "points", "y_axis", "shear", "matrix", "mesh")
-_TOP_KEYS = ("materials", "joints", "links", "tip", "closures", "uncertainty")
+_TOP_KEYS = ("materials", "joints", "links", "tip", "closures", "uncertainty", "damping")
+_DAMPING_KEYS = ("ratio", "alpha", "beta")
 
 
 def parse_stiffness(value: Any, where: str, *, allow_free: bool = False) -> float:
@@ -113,6 +122,14 @@ def parse_stiffness(value: Any, where: str, *, allow_free: bool = False) -> floa
             + (" and \"free\" for a passive one" if allow_free else "")
         )
     return value
+
+
+def _positive_finite(value: Any, where: str, unit: str) -> float:
+    """A positive finite number (a ``SpecError`` naming ``where`` and the unit otherwise)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) \
+            or not (math.isfinite(value) and value > 0):
+        raise SpecError(f"{where}: {value!r} is not a positive finite number [{unit}]")
+    return float(value)
 
 
 def _vector3(value: Any, where: str) -> np.ndarray:
@@ -153,6 +170,12 @@ class JointSpec:
     axial : float or None
         Bearing stiffness along the axis [N/m] (for a revolute joint).
     None means rigid in that direction.
+    rotor_inertia : float or None
+        Inertia of the motor's rotor about its own axis [kg·m²] (modal analysis only).
+    gear_ratio : float or None
+        Motor turns per joint turn (revolute) or motor radians per metre (prismatic) [-, rad/m];
+        with ``rotor_inertia`` the reflected armature ``gear_ratio² · rotor_inertia`` [kg·m²
+        or kg] (:mod:`stiffkit.modal` says where it enters). None means 1.
     """
 
     name: str
@@ -160,6 +183,8 @@ class JointSpec:
     tilt: float | None = None
     radial: float | None = None
     axial: float | None = None
+    rotor_inertia: float | None = None
+    gear_ratio: float | None = None
 
     def __post_init__(self) -> None:
         where = f"joints.{self.name}"
@@ -169,6 +194,21 @@ class JointSpec:
             value = getattr(self, key)
             if value is not None:
                 object.__setattr__(self, key, parse_stiffness(value, f"{where}.{key}"))
+        for key, unit in (("rotor_inertia", "kg·m²"), ("gear_ratio", "-")):
+            value = getattr(self, key)
+            if value is not None:
+                object.__setattr__(self, key, _positive_finite(value, f"{where}.{key}", unit))
+        if self.gear_ratio is not None and self.rotor_inertia is None:
+            raise SpecError(f"{where}.gear_ratio: a gear ratio reflects a rotor inertia; give "
+                            "rotor_inertia [kg·m²] too")
+
+    @property
+    def armature(self) -> float:
+        """Reflected rotor inertia ``gear_ratio² · rotor_inertia`` [kg·m² or kg] (0 if none)."""
+        if self.rotor_inertia is None:
+            return 0.0
+        n = 1.0 if self.gear_ratio is None else self.gear_ratio
+        return n * n * self.rotor_inertia
 
     @classmethod
     def from_dict(cls, name: str, table: Any) -> JointSpec:
@@ -377,6 +417,73 @@ class Closure:
 
 
 @dataclass(frozen=True)
+class DampingSpec:
+    """Damping for modal analysis: modal ratios, or Rayleigh ``C = α M + β K``.
+
+    Attributes
+    ----------
+    ratio : float, tuple of float or None
+        Modal damping ratio(s) ζ in (0, 1) [-]: one for every mode, or one per mode from the
+        lowest (modes past the end of the list take its last value).
+    alpha : float or None
+        Rayleigh mass coefficient α ≥ 0 [1/s].
+    beta : float or None
+        Rayleigh stiffness coefficient β ≥ 0 [s]; with Rayleigh damping
+        ``ζ_r = α / (2 ω_r) + β ω_r / 2``.
+    Give ``ratio`` or ``alpha``/``beta``, not both.
+    """
+
+    ratio: float | tuple[float, ...] | None = None
+    alpha: float | None = None
+    beta: float | None = None
+    where: str = field(default="damping", compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        w = self.where
+        rayleigh = self.alpha is not None or self.beta is not None
+        if (self.ratio is None) == (not rayleigh):
+            raise SpecError(f"{w}: give either ratio = ζ (or [ζ1, ζ2, ...]) or Rayleigh "
+                            "alpha [1/s] and/or beta [s], not both and not neither")
+        if self.ratio is not None:
+            values = self.ratio if isinstance(self.ratio, (list, tuple, np.ndarray)) \
+                else [self.ratio]
+            out = []
+            for k, z in enumerate(values):
+                name = f"{w}.ratio" + (f"[{k}]" if len(values) > 1 else "")
+                if isinstance(z, bool) or not isinstance(z, (int, float, np.floating)) \
+                        or not (math.isfinite(z) and 0.0 < z < 1.0):
+                    raise SpecError(f"{name}: {z!r} is not a damping ratio in (0, 1); give a "
+                                    "fraction of critical damping (0.05 for 5 %)")
+                out.append(float(z))
+            if not out:
+                raise SpecError(f"{w}.ratio: the list of damping ratios is empty")
+            object.__setattr__(self, "ratio", out[0] if len(out) == 1 and not isinstance(
+                self.ratio, (list, tuple, np.ndarray)) else tuple(out))
+        for key, unit in (("alpha", "1/s"), ("beta", "s")):
+            value = getattr(self, key)
+            if value is None:
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) \
+                    or not (math.isfinite(value) and value >= 0.0):
+                raise SpecError(f"{w}.{key}: {value!r} is not a non-negative finite number "
+                                f"[{unit}]")
+            object.__setattr__(self, key, float(value))
+        if rayleigh and not ((self.alpha or 0.0) > 0.0 or (self.beta or 0.0) > 0.0):
+            raise SpecError(f"{w}: Rayleigh damping with alpha = beta = 0 is no damping; give "
+                            "a positive alpha [1/s] or beta [s]")
+
+    @classmethod
+    def from_dict(cls, table: Any, where: str = "damping") -> DampingSpec:
+        table = _check_keys(table, _DAMPING_KEYS, where)
+        return cls(**table, where=where)
+
+    def to_dict(self) -> dict:
+        if self.ratio is not None:
+            return {"ratio": list(self.ratio) if isinstance(self.ratio, tuple) else self.ratio}
+        return {k: getattr(self, k) for k in ("alpha", "beta") if getattr(self, k) is not None}
+
+
+@dataclass(frozen=True)
 class StiffnessSpec:
     """A whole stiffness spec.
 
@@ -394,6 +501,8 @@ class StiffnessSpec:
     uncertainty : SpecUncertainty or None
         Covariance of the compliance parameters (``[uncertainty]`` and per-value ``*_std``
         keys, :mod:`stiffkit.uncertainty.spec_section`); None when the spec gives none.
+    damping : DampingSpec or None
+        Damping for modal analysis (``[damping]``).
     """
 
     joints: dict[str, JointSpec] = field(default_factory=dict)
@@ -403,6 +512,7 @@ class StiffnessSpec:
     closures: tuple[Closure, ...] = ()
     source: str | None = None
     uncertainty: SpecUncertainty | None = None
+    damping: DampingSpec | None = None
 
     def __post_init__(self) -> None:
         for name, j in self.joints.items():
@@ -421,6 +531,8 @@ class StiffnessSpec:
                 raise SpecError(f"uncertainty: expected a SpecUncertainty, got "
                                 f"{self.uncertainty!r}")
             self.uncertainty.check_against(self.joints, self.links)
+        if self.damping is not None and not isinstance(self.damping, DampingSpec):
+            raise SpecError(f"damping: expected a DampingSpec, got {self.damping!r}")
 
     @classmethod
     def from_dict(cls, data: dict, source: str | None = None) -> StiffnessSpec:
@@ -464,7 +576,8 @@ class StiffnessSpec:
         uncertainty = value_std_uncertainty(per_value, joints)
         if "uncertainty" in data:
             uncertainty = SpecUncertainty.from_section(data["uncertainty"]).merged(uncertainty)
-        return cls(joints, links, materials, tip, closures, source, uncertainty)
+        damping = DampingSpec.from_dict(data["damping"]) if "damping" in data else None
+        return cls(joints, links, materials, tip, closures, source, uncertainty, damping)
 
     @classmethod
     def from_toml(cls, text: str, source: str | None = None) -> StiffnessSpec:

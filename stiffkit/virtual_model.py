@@ -36,7 +36,7 @@ Mimic joints
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -51,7 +51,8 @@ from .methods.joints import joint_compliances
 from .model_builder import add_joint_like
 from .robot import Robot
 
-__all__ = ["VirtualModel", "VirtualElement", "build_virtual_model", "VIRTUAL_DOFS"]
+__all__ = ["VirtualModel", "VirtualElement", "build_virtual_model", "VIRTUAL_DOFS",
+           "joint_body_inertias"]
 
 #: Names and Pinocchio joint models of the six virtual directions, in E's axes.
 VIRTUAL_DOFS = (("tx", pin.JointModelPX), ("ty", pin.JointModelPY), ("tz", pin.JointModelPZ),
@@ -114,6 +115,10 @@ class VirtualModel:
         Extended ``idx_q`` of each robot configuration entry.
     mimic : tuple of (int, int, float, float)
         ``(idx_q mimic, idx_q leader, scaling, offset)`` in ``z``: ``z_m = s z_p + o``.
+    stations : dict of int to tuple of (int, pinocchio.SE3)
+        Per robot joint id (0: the base), the places a body can ride on: the joint itself, then
+        the frame ``E`` of each of its elements, as (extended joint id, placement in the robot
+        joint's frame); see :meth:`station`.
     """
 
     robot: Robot
@@ -128,6 +133,7 @@ class VirtualModel:
     joint_unknowns: np.ndarray
     robot_q_index: np.ndarray
     mimic: tuple[tuple[int, int, float, float], ...] = ()
+    stations: dict = field(default_factory=dict, repr=False)
 
     @property
     def n_unknowns(self) -> int:
@@ -186,6 +192,15 @@ class VirtualModel:
                                      self.frame_id, rf)
         return np.asarray(J).reshape(6, self.model.nv) @ self.selection
 
+    def station(self, joint_id: int, point, *, last: bool = False) -> tuple[int, pin.SE3]:
+        """Where a body at ``point`` [m] (in robot joint ``joint_id``'s frame) rides: after the
+        bearing and after the beam segments whose end precedes the point of the centre line
+        nearest to it (``last``: after all of them). Returns (extended joint id, placement of
+        that station in the robot joint's frame)."""
+        elems = [ve.element for ve in self.elements if ve.element.joint_id == joint_id]
+        return _pick_station(self.stations[joint_id], elems, np.asarray(point, dtype=float),
+                             last)
+
     def _slave_mimic(self, z: np.ndarray) -> np.ndarray:
         for qm, qp, s, o in self.mimic:
             z[qm] = s * z[qp] + o
@@ -235,6 +250,15 @@ def _segments_before(segments: list[Element], point: np.ndarray) -> int:
     return s_best + 1 if t_best >= 1.0 - 1e-9 else s_best
 
 
+def _pick_station(st: list, elems: list[Element], point: np.ndarray, last: bool):
+    """The station of a joint's chain ``st`` that a body at ``point`` rides on."""
+    if last:
+        return st[-1]
+    n_bearing = sum(e.kind == "bearing" for e in elems)
+    segs = [e for e in elems if e.kind != "bearing"]
+    return st[n_bearing + _segments_before(segs, point)]
+
+
 def _joint_models(robot: Robot) -> list:
     """Joint models to copy; a mimic joint's underlying joint comes from ``robot.plain_model``."""
     model = robot.model
@@ -260,7 +284,8 @@ def _add_robot_joint(new, parent: int, jm, placement, name: str, src, i: int) ->
 
 @lru_cache(maxsize=64)
 def build_virtual_model(robot: Robot, frame: str | None = None,
-                        split_at_masses: bool = False) -> VirtualModel:
+                        split_at_masses: bool = False, subdivisions: int = 1,
+                        without_inertia: tuple[str, ...] = ()) -> VirtualModel:
     """Build the extended model of ``robot`` for loads at ``frame`` (default: the tip frame).
 
     Parameters
@@ -269,6 +294,11 @@ def build_virtual_model(robot: Robot, frame: str | None = None,
         With a stiffness spec giving every joint's stiffness (``inf`` for rigid).
     frame : str, optional
         Result frame; only the elements on the path from the base to it get virtual joints.
+    split_at_masses, subdivisions
+        How beam segments are cut (see :func:`~stiffkit.links.compliant_elements`).
+    without_inertia : tuple of str
+        Links whose URDF inertia is left out of the model (a beam that carries its own mass
+        instead, :mod:`stiffkit.modal`).
 
     Returns
     -------
@@ -283,7 +313,7 @@ def build_virtual_model(robot: Robot, frame: str | None = None,
     fid = robot.frame_id(frame)
     src = robot.model
     c = joint_compliances(robot)
-    elements = compliant_elements(robot, frame, split_at_masses)
+    elements = compliant_elements(robot, frame, split_at_masses, subdivisions)
     by_joint: dict[int, list[Element]] = {}
     for e in elements:
         by_joint.setdefault(e.joint_id, []).append(e)
@@ -321,34 +351,41 @@ def build_virtual_model(robot: Robot, frame: str | None = None,
         stations[i] = add_elements(i, [(new_id[i], pin.SE3.Identity())])
 
     def station(i: int, point: np.ndarray, last: bool) -> tuple[int, pin.SE3]:
-        st, elems = stations[i], by_joint.get(i, [])
-        if last:
-            return st[-1]
-        n_bearing = sum(e.kind == "bearing" for e in elems)
-        segs = [e for e in elems if e.kind != "bearing"]
-        return st[n_bearing + _segments_before(segs, point)]
+        return _pick_station(stations[i], by_joint.get(i, []), point, last)
 
     # each URDF link's own inertia rides at its own centre of mass (Pinocchio merges the links
     # welded to a joint); what the URDF parse does not cover keeps the merged remainder
-    per_link = link_inertias(robot)
     for i in range(1, src.njoints):
-        rest = pin.Inertia(src.inertias[i])
-        for Y, jid in per_link.values():
-            if jid == i and Y.mass > 0.0:
+        for name, Y in joint_body_inertias(robot, i):
+            if name not in without_inertia:
                 j, M = station(i, np.asarray(Y.lever), last=False)
                 new.appendBodyToJoint(j, Y, M.inverse())
-                left = rest.mass - Y.mass > 1e-12 * max(Y.mass, 1.0)
-                rest = rest - Y if left else pin.Inertia.Zero()
-        if rest.mass > 1e-12:
-            j, M = station(i, np.asarray(rest.lever), last=False)
-            new.appendBodyToJoint(j, rest, M.inverse())
     for k in range(1, len(src.frames)):
         f = src.frames[k]
         j, M = station(f.parentJoint, np.asarray(f.placement.translation), last=(k == fid))
         new.addFrame(pin.Frame(f.name, j, f.parentFrame, M.actInv(f.placement), f.type,
                                f.inertia), False)
     _carry_rotor_terms(new, src, new_id)
-    return _assemble(robot, frame, fid, new, new_id, velements, c)
+    vm = _assemble(robot, frame, fid, new, new_id, velements, c)
+    object.__setattr__(vm, "stations", {i: tuple(st) for i, st in stations.items()})
+    return vm
+
+
+def joint_body_inertias(robot: Robot, joint_id: int) -> list[tuple[str, pin.Inertia]]:
+    """The bodies moving with robot joint ``joint_id``: each URDF link's own inertia (mass
+    [kg], centre of mass and rotational inertia [kg·m²] in the joint's frame), plus what of
+    Pinocchio's merged ``model.inertias[joint_id]`` the URDF parse does not cover, named
+    ``"<joint> (remainder)"`` (normally nothing). Massless links are left out."""
+    rest = pin.Inertia(robot.model.inertias[joint_id])
+    out = []
+    for name, (Y, jid) in link_inertias(robot).items():
+        if jid == joint_id and Y.mass > 0.0:
+            out.append((name, Y))
+            left = rest.mass - Y.mass > 1e-12 * max(Y.mass, 1.0)
+            rest = rest - Y if left else pin.Inertia.Zero()
+    if rest.mass > 1e-12:
+        out.append((f"{robot.model.names[joint_id]} (remainder)", rest))
+    return out
 
 
 def _carry_rotor_terms(new, src, new_id: dict[int, int]) -> None:

@@ -92,6 +92,9 @@ def _joint_lines(robot: Robot, result: IdentificationResult) -> list[str]:
                 value = getattr(old, key)
                 if value is not None:
                     values[key] = value / mu if mu is not None else value
+            for key in ("rotor_inertia", "gear_ratio"):  # inertia, not stiffness: as it was
+                if getattr(old, key) is not None:
+                    values[key] = getattr(old, key)
         lines.append(f"[joints.{_key(j.name)}]")
         lines += [f"{key} = {_value(v)}" + ("   # " + note if key == "stiffness" else "")
                   for key, v in values.items()]
@@ -232,5 +235,9 @@ def identified_spec_toml(robot: Robot, result: IdentificationResult, *,
         lines += [f"{k} = {_value(v)}" for k, v in closure.to_dict().items()]
         lines.append("")
     lines += _uncertainty_lines(result, source)
+    if spec is not None and spec.damping is not None:
+        lines.append("[damping]")
+        lines += [f"{k} = {_value(v)}" for k, v in spec.damping.to_dict().items()]
+        lines.append("")
     return "\n".join(lines)
 

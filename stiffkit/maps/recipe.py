@@ -50,6 +50,8 @@ def spec_document(spec: StiffnessSpec) -> dict[str, Any]:
         doc["closures"] = [c.to_dict() for c in spec.closures]
     if spec.uncertainty is not None:
         doc["uncertainty"] = spec.uncertainty.to_dict()
+    if spec.damping is not None:
+        doc["damping"] = spec.damping.to_dict()
     return doc
 
 

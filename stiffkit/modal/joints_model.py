@@ -1,0 +1,79 @@
+r"""Method ``joints``: rigid links on elastic joints, the actuators held.
+
+.. math:: M(q)\,\delta\ddot q + K_\theta\,\delta q = 0
+
+over the joints with a finite spring (a rigid joint, ``stiffness = inf``, is a constraint: its
+coordinate is removed, not given a huge spring). ``M(q)`` is Pinocchio's ``crba`` on the
+robot's model (URDF inertias), with the links that have a beam carrying the beam's rigid mass
+instead under ``mass="beams"``, the payload at the result frame's origin, and the reflected
+armature on the diagonal (:mod:`.bodies`). ``M(q)`` must be regular on these coordinates: a
+joint that moves no inertia raises :class:`~stiffkit.errors.MissingInertia`.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+import pinocchio as pin
+
+from ..methods.joints import joint_compliances
+from ..robot import Robot
+from ..state import KinematicState
+from .bodies import armature, beam_inertia, beam_links, rigid_bodies
+from .system import System, tangent_flexibility
+
+__all__ = ["joints_system", "modal_model"]
+
+
+@lru_cache(maxsize=32)
+def modal_model(robot: Robot, frame: str, mass: str, payload: float):
+    """The robot's Pinocchio model with the mass model's inertias (a copy when they differ)."""
+    beams = beam_links(robot, mass)
+    if not beams and payload == 0.0:
+        return robot.model
+    model = pin.Model(robot.model)
+    for j, link in beams.items():
+        if j == 0:
+            continue
+        Y = beam_inertia(robot, link)
+        for _, Yb in rigid_bodies(robot, j, mass):
+            Y = Y + Yb
+        model.inertias[j] = Y
+    if payload > 0.0:
+        fr = model.frames[robot.frame_id(frame)]
+        model.appendBodyToJoint(fr.parentJoint, pin.Inertia(payload, np.array(
+            fr.placement.translation), np.zeros((3, 3))), pin.SE3.Identity())
+    return model
+
+
+def symmetric(M_upper: np.ndarray) -> np.ndarray:
+    """Pinocchio's ``crba`` fills the upper triangle: the full symmetric matrix."""
+    U = np.triu(M_upper)
+    return U + np.triu(U, 1).T
+
+
+def joints_system(robot: Robot, state: KinematicState, frame: str, reference_frame: str, *,
+                  mass: str, payload: float, gravity: bool, use_armature: bool,
+                  compliances: np.ndarray | None = None) -> System:
+    """The ``joints`` modal system at ``state.q`` (module docstring); ``compliances`` are the
+    joint compliances when the caller has them (:func:`~stiffkit.methods.joints.
+    joint_compliances`)."""
+    c = joint_compliances(robot) if compliances is None else compliances
+    free = np.flatnonzero(c > 0.0)
+    model = modal_model(robot, frame, mass, payload)
+    data = model.createData()
+    M = symmetric(pin.crba(model, data, state.q)) + np.diag(armature(robot, use_armature))
+    dg = None
+    if gravity:
+        dg = np.asarray(pin.computeGeneralizedGravityDerivatives(model, data, state.q))
+        dg = dg[np.ix_(free, free)]
+    F = tangent_flexibility(np.diag(1.0 / c[free]), dg, f"robot {robot.name!r}")
+    J = state.frame_jacobian(frame, reference_frame)[:, free]
+    G = J @ F
+    Q = np.zeros((robot.nv, free.size))
+    Q[free] = F
+    names = tuple(robot.joints[v].name for v in free)
+    units = tuple(robot.joints[v].position_unit for v in free)
+    return System(names, units, F, M[np.ix_(free, free)], G, Q, G @ J.T,
+                  massless_is_error=True, extra={"free": free})
