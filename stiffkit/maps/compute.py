@@ -68,12 +68,23 @@ class MapKernel:
     uncertainty : bool
         Also the standard deviations of the deflection and of ``k_min`` from the spec's
         ``[uncertainty]`` (:mod:`stiffkit.uncertainty.maps`).
+    frequencies : bool
+        Add the first natural frequency indices [Hz] (:mod:`stiffkit.modal.batch`), with
+        ``payload`` [kg] at the frame's origin and the spec's reflected armature (``armature``);
+        ``directions``: also the lowest along each world axis.
+    stiffness : bool
+        Compute the compliance and its indices (False: the frequencies only).
     """
 
     method: str
     frame: str
     wrench: np.ndarray | None = None
     uncertainty: bool = False
+    frequencies: bool = False
+    payload: float = 0.0
+    armature: bool = True
+    directions: bool = True
+    stiffness: bool = True
 
     def __post_init__(self) -> None:
         if self.wrench is not None:
@@ -320,25 +331,34 @@ def compute_block(robot: Robot, q: np.ndarray, kernel: MapKernel) -> dict[str, n
     # the Pinocchio loop and C in sub-blocks (their buffers stay in the CPU cache), the rest
     # on the whole block (fewer NumPy calls)
     g = _Gathered.empty(n, robot.nv, len(joint_ids))
-    C = np.empty((n, 6, 6))
+    C = np.empty((n, 6, 6)) if kernel.stiffness else None
     for a in range(0, n, _SUB_BLOCK):
         b = min(a + _SUB_BLOCK, n)
         _gather(plan, q[a:b], g.rows(a, b))
-        C[a:b] = joint_cartesian_compliance(g.J[a:b], c)
-    if elements:
-        C = _add_elements(C, elements, joint_ids, g)
-    out = {"q": q, "compliance": C, "position": g.pos}
-    out.update(scalar_indices(C))
-    if kernel.wrench is not None:
-        out["deflection"] = C @ kernel.wrench
-    if kernel.uncertainty:
-        from ..uncertainty.maps import sample_uncertainty
+        if C is not None:
+            C[a:b] = joint_cartesian_compliance(g.J[a:b], c)
+    out = {"q": q, "position": g.pos}
+    if C is not None:
+        if elements:
+            C = _add_elements(C, elements, joint_ids, g)
+        out["compliance"] = C
+        out.update(scalar_indices(C))
+        if kernel.wrench is not None:
+            out["deflection"] = C @ kernel.wrench
+        if kernel.uncertainty:
+            from ..uncertainty.maps import sample_uncertainty
 
-        def group_sum(els):
-            return _add_elements(np.zeros((n, 6, 6)), els, joint_ids, g)
+            def group_sum(els):
+                return _add_elements(np.zeros((n, 6, 6)), els, joint_ids, g)
 
-        out.update(sample_uncertainty(robot, kernel.method, kernel.frame, g.J, C, kernel.wrench,
-                                      group_sum))
+            out.update(sample_uncertainty(robot, kernel.method, kernel.frame, g.J, C,
+                                          kernel.wrench, group_sum))
+    if kernel.frequencies:
+        from ..modal.batch import frequency_indices
+
+        out.update(frequency_indices(robot, q, method=kernel.method, frame=kernel.frame,
+                                     jacobians=g.J, payload=kernel.payload,
+                                     armature=kernel.armature, directions=kernel.directions))
     return out
 
 

@@ -86,9 +86,13 @@ def _q_units(robot) -> tuple[str, str]:
     return ", ".join(names), unit
 
 
-def variable_schema(robot, *, deflection: bool, uncertainty: bool = False
-                    ) -> dict[str, tuple[tuple[str, ...], dict]]:
-    """Name → (dims, attributes) of every variable of a map of ``robot``, in file order."""
+def variable_schema(robot, *, deflection: bool, uncertainty: bool = False,
+                    frequencies: bool = False, stiffness: bool = True,
+                    directions: bool = True) -> dict[str, tuple[tuple[str, ...], dict]]:
+    """Name → (dims, attributes) of every variable of a map of ``robot``, in file order
+    (``frequencies``: the first natural frequency indices of :mod:`stiffkit.modal.batch`, with
+    ``directions`` the lowest along each world axis too; ``stiffness=False``: without the
+    compliance and its indices)."""
     names, q_unit = _q_units(robot)
     schema: dict[str, tuple[tuple[str, ...], dict]] = {
         "q": (("sample", "coordinate"),
@@ -96,20 +100,30 @@ def variable_schema(robot, *, deflection: bool, uncertainty: bool = False
         "position": (("sample", "axis"),
                      {"units": "m", "long_name": "frame origin in the world (base) frame",
                       "axis_names": "x, y, z"}),
-        "compliance": (("sample", "row", "col"),
-                       {"units": "m/N, m/(N·m); rad/N, rad/(N·m)",
-                        "long_name": "Cartesian compliance C at the frame origin, world axes",
-                        "row_names": COMPONENTS, "col_names": COMPONENTS}),
     }
-    for name, unit in INDEX_UNITS.items():
-        schema[name] = (("sample",),
-                        {"units": unit, "long_name": INDEX_DESCRIPTIONS.get(name, name)})
-    if deflection:
+    if stiffness:
+        schema["compliance"] = (("sample", "row", "col"),
+                                {"units": "m/N, m/(N·m); rad/N, rad/(N·m)",
+                                 "long_name": "Cartesian compliance C at the frame origin, "
+                                              "world axes",
+                                 "row_names": COMPONENTS, "col_names": COMPONENTS})
+        for name, unit in INDEX_UNITS.items():
+            schema[name] = (("sample",),
+                            {"units": unit, "long_name": INDEX_DESCRIPTIONS.get(name, name)})
+    if frequencies:
+        from ..modal.batch import FREQUENCY_INDEX_DESCRIPTIONS, FREQUENCY_INDEX_UNITS
+
+        for name, unit in FREQUENCY_INDEX_UNITS.items():
+            if name != "first_frequency" and not directions:
+                continue
+            schema[name] = (("sample",),
+                            {"units": unit, "long_name": FREQUENCY_INDEX_DESCRIPTIONS[name]})
+    if deflection and stiffness:
         schema["deflection"] = (("sample", "component"),
                                 {"units": "m, m, m, rad, rad, rad",
                                  "long_name": "compliant displacement C w at the frame origin, "
                                               "world axes", "component_names": COMPONENTS})
-    if uncertainty:
+    if uncertainty and stiffness:
         from ..uncertainty.maps import VARIABLES
 
         units, meaning = VARIABLES["k_min_std"]

@@ -13,12 +13,14 @@ import numpy as np
 from .._optional import require
 from ..errors import InputError
 from ..indices import INDEX_UNITS
+from ..modal.batch import FREQUENCY_INDEX_UNITS
 from .errors import UnknownIndex
 
 __all__ = ["INDEX_NAMES", "map_summary", "index_histogram", "index_values", "check_index"]
 
-#: Names of the scalar indices a map holds.
-INDEX_NAMES = tuple(INDEX_UNITS)
+#: Names of the scalar indices a map can hold (the stiffness indices, and the first natural
+#: frequencies of a map computed with them, :mod:`stiffkit.modal.batch`).
+INDEX_NAMES = tuple(INDEX_UNITS) + tuple(FREQUENCY_INDEX_UNITS)
 
 
 def check_index(ds, name: str) -> str:
@@ -42,7 +44,7 @@ def map_summary(ds, *, indices=None, percentiles=(5, 25, 50, 75, 95)):
     ds : xarray.Dataset
         A map from :func:`stiffkit.maps.stiffness_map` or :func:`stiffkit.maps.load_map`.
     indices : sequence of str, optional
-        Which indices (default: all of :data:`INDEX_NAMES`).
+        Which indices (default: all of :data:`INDEX_NAMES` the map holds).
     percentiles : sequence of float
         Percentiles in [0, 100] (``numpy.percentile``, linear interpolation).
 
@@ -54,7 +56,7 @@ def map_summary(ds, *, indices=None, percentiles=(5, 25, 50, 75, 95)):
         samples, in the index's unit (NaN when no sample is finite).
     """
     pd = require("pandas", needed_for="map summaries")
-    names = list(INDEX_NAMES if indices is None else indices)
+    names = list([n for n in INDEX_NAMES if n in ds.data_vars] if indices is None else indices)
     pcts = [float(p) for p in percentiles]
     if any(not 0.0 <= p <= 100.0 for p in pcts):
         raise InputError(f"percentiles must lie in [0, 100], got {list(percentiles)}")
@@ -62,7 +64,8 @@ def map_summary(ds, *, indices=None, percentiles=(5, 25, 50, 75, 95)):
     for name in names:
         v = index_values(ds, name)
         ok = v[np.isfinite(v)]
-        row = {"unit": ds[name].attrs.get("units", INDEX_UNITS.get(name, "")), "n": v.size,
+        unit = INDEX_UNITS.get(name, FREQUENCY_INDEX_UNITS.get(name, ""))
+        row = {"unit": ds[name].attrs.get("units", unit), "n": v.size,
                "n_finite": ok.size, "n_inf": int(np.sum(np.isinf(v)))}
         if ok.size:
             row.update(mean=float(ok.mean()), std=float(ok.std()), min=float(ok.min()))
