@@ -54,6 +54,21 @@ from .stiffness import cartesian_compliance, cartesian_stiffness, deflection
 
 __version__ = "0.1.0"
 
+#: Imported on first use (``stiffkit.modal`` is the vibration subpackage, callable as
+#: ``stiffkit.modal(robot, q, ...)``; see :mod:`stiffkit.modal`).
+_LAZY = {"modal": ("modal", None), "ModalResult": ("modal", "ModalResult"),
+         "first_frequency": ("modal", "first_frequency")}
+
+
+def __getattr__(name: str):
+    if name not in _LAZY:
+        raise AttributeError(f"module 'stiffkit' has no attribute {name!r}")
+    import importlib
+
+    module, attr = _LAZY[name]
+    mod = importlib.import_module(f".{module}", __name__)
+    return mod if attr is None else getattr(mod, attr)
+
 __all__ = [
     "load_robot",
     "Robot",
@@ -102,6 +117,9 @@ __all__ = [
     "ExperimentPlan",
     "task",
     "stiffness_map",
+    "modal",
+    "ModalResult",
+    "first_frequency",
 ]
 
 

@@ -335,6 +335,7 @@ def _parser() -> argparse.ArgumentParser:
     from .identification.cli import add_identify_parsers
     from .maps.cli import add_map_parsers  # light: imports no xarray/dask/matplotlib
     from .task.cli import add_task_parsers
+    from .modal.cli import add_modal_parsers
     from .viz.cli import add_view_parser
     from .viz.explore_cli import add_explore_parser
 
@@ -344,6 +345,7 @@ def _parser() -> argparse.ArgumentParser:
     add_optimize_parser(sub)
     add_map_parsers(sub)
     add_task_parsers(sub)
+    add_modal_parsers(sub)
     return p
 
 

@@ -1,5 +1,8 @@
 """Vibration: natural frequencies, mode shapes and the tool-point frequency response.
 
+``stiffkit.modal`` is this subpackage and, called, the function :func:`modal`:
+``stiffkit.modal(robot, q, ...)`` is ``stiffkit.modal.modal(robot, q, ...)``.
+
 The same stiffness as :func:`stiffkit.cartesian_stiffness` (methods ``joints``, ``vjm``,
 ``msa``) with the robot's inertia gives its natural frequencies at any configuration::
 
@@ -19,6 +22,9 @@ The same stiffness as :func:`stiffkit.cartesian_stiffness` (methods ``joints``, 
   the ``first_frequency`` indices of workspace maps (:mod:`.batch`);
 - :func:`mode_overlay` / :func:`show_mode` (:mod:`.viz`): mode shapes in meshcat.
 """
+
+import sys
+import types
 
 from .api import DEFAULT_BEAM_ELEMENTS, MODAL_METHODS, first_frequency, modal
 from .frf import FrequencyResponse, frequency_grid
@@ -48,3 +54,13 @@ def __getattr__(name: str):
 
         return getattr(viz, name)
     raise AttributeError(f"module 'stiffkit.modal' has no attribute {name!r}")
+
+
+class _CallableModule(types.ModuleType):
+    """The subpackage, callable as :func:`modal` (``stiffkit.modal(robot, q, ...)``)."""
+
+    def __call__(self, robot, q, **kwargs) -> ModalResult:
+        return modal(robot, q, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule

@@ -9,6 +9,7 @@ Pinocchio's mass matrix of the URDF inertias, or of the beams' own mass (:mod:`.
 
 from __future__ import annotations
 
+import contextlib
 import warnings
 
 import numpy as np
@@ -16,7 +17,6 @@ import numpy as np
 from ..errors import ClosureIgnoredWarning, InputError, MissingInertia, SpecMissing
 from ..frames import LOCAL_WORLD_ALIGNED, as_reference_frame
 from ..methods.joints import joint_compliances
-from ..msa.backends import _one_blas_thread
 from ..robot import Robot
 from ..state import KinematicState
 from .beam_mass import BEAM_MASS_KINDS
@@ -110,6 +110,15 @@ def _effective_masses(tool: np.ndarray) -> np.ndarray:
         with np.errstate(divide="ignore"):
             out[:, part] = np.where(moving, 1.0 / np.where(moving, t, 1.0) ** 2, np.inf).T
     return out
+
+
+def _one_blas_thread(enabled: bool):
+    """One OpenBLAS thread for the block (:mod:`stiffkit.msa.backends`), imported only then."""
+    if not enabled:
+        return contextlib.nullcontext()
+    from ..msa.backends import _one_blas_thread as one
+
+    return one()
 
 
 def modal(

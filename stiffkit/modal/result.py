@@ -122,12 +122,20 @@ class ModalResult:
         return float(self.frequencies[0]) if self.n_modes else float("inf")
 
     def dominant_directions(self) -> tuple[str, ...]:
-        """Per mode, the tool-twist component that moves most (``"x"`` ... ``"rz"``), the
-        rotations counted at :attr:`length_scale` [m] from the tool point."""
-        t = np.abs(self.tool_shapes).copy()
-        t[3:] *= self.length_scale
-        return tuple(COMPONENTS[int(k)] if np.any(t[:, r] > 0) else "-"
-                     for r, k in enumerate(np.argmax(t, axis=0)))
+        """Per mode, the axis along which the tool point moves most (``"x"``, ``"y"``,
+        ``"z"``), or about which it turns most (``"rx"`` ...) when its rotation, counted at
+        :attr:`length_scale` [m], is over ten times its translation; ``"-"`` when the tool does
+        not move."""
+        out = []
+        for t in np.abs(self.tool_shapes).T:
+            lin, ang = float(t[:3].max()), float(t[3:].max()) * self.length_scale
+            if lin == 0.0 and ang == 0.0:
+                out.append("-")
+            elif ang > 10.0 * lin:
+                out.append(COMPONENTS[3 + int(np.argmax(t[3:]))])
+            else:
+                out.append(COMPONENTS[int(np.argmax(t[:3]))])
+        return tuple(out)
 
     def compliance_shares(self) -> np.ndarray:
         """(m, 6): each mode's share ``(t_r)_d² / ω_r²`` of the tool's static compliance
@@ -175,8 +183,8 @@ class ModalResult:
         if zeta is None:
             raise InputError(
                 "the frequency response needs damping: give damping=0.02 (a modal ratio), a "
-                "list of ratios or {'alpha': α, 'beta': β} (Rayleigh), here or to modal(), or "
-                "a [damping] table in the spec")
+                "list of ratios or {'alpha': α, 'beta': β} (Rayleigh), here or to modal() "
+                "(--damping on the command line), or a [damping] table in the spec")
         if frequencies is None:
             if fmin is None or fmax is None:
                 raise InputError("give frequencies=[...] in Hz, or fmin= and fmax= [Hz]")

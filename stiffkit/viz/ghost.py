@@ -40,7 +40,8 @@ from ..links import compliant_elements, element_transform
 from .overlays import COLORS, RGBA, Primitive, format_number, nice_scale
 
 __all__ = ["CentreLine", "GhostOverlay", "hermite_centre_line", "element_deformations",
-           "deflected_kinematics", "ghost_overlay", "auto_exaggeration"]
+           "deflected_kinematics", "ghost_overlay", "ghost_from_deformations",
+           "auto_exaggeration"]
 
 
 
@@ -222,8 +223,20 @@ def ghost_overlay(robot, deflection, *, exaggeration: float, samples: int = 9,
     """
     exaggeration = positive_number("exaggeration", exaggeration)
     defs = element_deformations(robot, deflection)
-    qg, G, links = deflected_kinematics(robot, deflection.q, deflection.joint_deflection, defs,
-                                        exaggeration)
+    return ghost_from_deformations(robot, deflection.q, deflection.frame,
+                                   deflection.joint_deflection, defs, exaggeration=exaggeration,
+                                   samples=samples, color=color)
+
+
+def ghost_from_deformations(robot, q, frame: str, joint_deflection, deformations, *,
+                            exaggeration: float, samples: int = 9,
+                            color: RGBA | None = None) -> GhostOverlay:
+    """The ghost of ``robot`` at ``q`` moved by ``exaggeration`` times the joint deflections
+    (nv,) [rad or m] and the element deformations ``[(element, u_e)]`` (in each element's
+    frame E [m, rad], :func:`element_deformations`); :func:`ghost_overlay` for a load, the
+    mode shapes of :mod:`stiffkit.modal.viz` for a vibration mode."""
+    defs = list(deformations)
+    qg, G, links = deflected_kinematics(robot, q, joint_deflection, defs, exaggeration)
     xi = np.linspace(0.0, 1.0, max(int(samples), 2))
     lines, bent = [], []
     before = {}  # joint id -> motion of the link's earlier segments
@@ -240,10 +253,10 @@ def ghost_overlay(robot, deflection, *, exaggeration: float, samples: int = 9,
             bent.append(e.owner)
         T = e.placement * _small_motion(exaggeration * np.asarray(u)) * e.placement.inverse()
         before[e.joint_id] = prev * T
-    f = robot.model.frames[robot.frame_id(deflection.frame)]
+    f = robot.model.frames[robot.frame_id(frame)]
     oMf = G[f.parentJoint] * links[f.parentJoint] * f.placement
     return GhostOverlay(float(exaggeration), qg, np.array([g.homogeneous for g in G]),
-                        deflection.frame, np.array(oMf.homogeneous), tuple(lines), tuple(bent),
+                        frame, np.array(oMf.homogeneous), tuple(lines), tuple(bent),
                         color or COLORS["ghost"])
 
 
