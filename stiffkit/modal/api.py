@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import warnings
+from functools import lru_cache
 
 import numpy as np
 
@@ -96,20 +97,19 @@ def _sign(shapes: np.ndarray) -> np.ndarray:
     """Each column with its largest-magnitude entry positive (a reproducible sign)."""
     if shapes.size == 0:
         return shapes
-    k = np.argmax(np.abs(shapes), axis=0)
-    s = np.sign(shapes[k, np.arange(shapes.shape[1])])
-    return shapes * np.where(s == 0, 1.0, s)
+    cols = np.arange(shapes.shape[1])
+    return shapes * np.copysign(1.0, shapes[np.argmax(np.abs(shapes), axis=0), cols])
 
 
 def _effective_masses(tool: np.ndarray) -> np.ndarray:
-    out = np.full(tool.T.shape, np.inf)
-    for part in (slice(0, 3), slice(3, 6)):
-        t = tool[part]
-        top = float(np.max(np.abs(t))) if t.size else 0.0
-        moving = np.abs(t) > 1e-12 * top
-        with np.errstate(divide="ignore"):
-            out[:, part] = np.where(moving, 1.0 / np.where(moving, t, 1.0) ** 2, np.inf).T
-    return out
+    """``1 / t²`` per mode and direction; ``inf`` where a mode moves the tool by less than
+    1e-12 of the largest motion of its kind (translation or rotation)."""
+    if tool.size == 0:
+        return np.zeros((0, 6))
+    t2 = tool.T ** 2
+    top = np.repeat([t2[:, :3].max(), t2[:, 3:].max()], 3)
+    with np.errstate(divide="ignore"):
+        return np.where(t2 > 1e-24 * top, 1.0 / t2, np.inf)
 
 
 def _one_blas_thread(enabled: bool):
@@ -197,14 +197,8 @@ def modal(
             f"method {method!r} sees only the URDF tree and ignores them. Use method='msa'",
             ClosureIgnoredWarning, stacklevel=2)
     state = KinematicState(robot, q)
-    c = joint_compliances(robot, allow_free=method == "msa")
+    c = _checked_compliances(robot, frame, method, mass, payload, armature)
     dmp = as_damping(damping, robot.spec.damping)
-    coords = np.flatnonzero((c > 0.0) & np.isfinite(c))
-    if coords.size == 0 and method == "joints":
-        raise InputError(f"every joint of {robot.name!r} is rigid (stiffness = inf): method "
-                         "'joints' has no elastic coordinate, so no modes")
-    check_moving_inertia(robot, frame, mass, payload, reflected_armature(robot, armature),
-                         coords)
     # small dense problems: OpenBLAS threads only add synchronisation (tens of ms on a busy
     # machine for a 36x36 eigh); one thread for the vjm and msa problems
     with _one_blas_thread(method != "joints" or robot.nv > _THREADS_FROM):
@@ -214,9 +208,25 @@ def modal(
                        beam_mass, n_el, dmp)
 
 
+@lru_cache(maxsize=256)
+def _checked_compliances(robot, frame, method, mass, payload, use_armature) -> np.ndarray:
+    """Joint compliances (read-only), once the joints that are modal coordinates are known to
+    move inertia (cached per robot and options: the checks depend on no configuration)."""
+    c = joint_compliances(robot, allow_free=method == "msa")
+    coords = np.flatnonzero((c > 0.0) & np.isfinite(c))
+    if coords.size == 0 and method == "joints":
+        raise InputError(f"every joint of {robot.name!r} is rigid (stiffness = inf): method "
+                         "'joints' has no elastic coordinate, so no modes")
+    check_moving_inertia(robot, frame, mass, payload, reflected_armature(robot, use_armature),
+                         coords)
+    c.setflags(write=False)
+    return c
+
+
 def _result(robot, state, system, frame, rf, method, mass, payload, gravity, beam_mass, n_el,
             dmp) -> ModalResult:
-    modes = solve_modes(system.F, system.M) if system.F.size else None
+    modes = solve_modes(system.F, system.M, diagonal=system.F_diagonal) if system.F.size \
+        else None
     if modes is None:
         omega, phi, n_massless = np.zeros(0), np.zeros((0, 0)), 0
     else:

@@ -51,21 +51,26 @@ class Modes:
     massless: np.ndarray
 
 
-def solve_modes(F: np.ndarray, M: np.ndarray, *, rtol: float = MASSLESS_RTOL) -> Modes:
+def solve_modes(F: np.ndarray, M: np.ndarray, *, rtol: float = MASSLESS_RTOL,
+                diagonal: np.ndarray | None = None) -> Modes:
     """Modes of a system given by its flexibility ``F = K⁻¹`` (n, n) and mass ``M`` (n, n).
 
     ``F`` must be symmetric positive definite (the caller checks ``K`` first and says why not);
-    ``M`` symmetric positive semi-definite. Raises ``numpy.linalg.LinAlgError`` when ``F`` is
-    not positive definite.
+    ``M`` symmetric positive semi-definite. ``diagonal``: ``diag(F)`` when ``F`` is diagonal
+    (then ``L = diag(√F)``, no factorisation). Raises ``numpy.linalg.LinAlgError`` when ``F``
+    is not positive definite.
     """
-    F = 0.5 * (F + F.T)
-    L = np.linalg.cholesky(F)
-    A = L.T @ (0.5 * (M + M.T)) @ L
-    mu, Y = np.linalg.eigh(0.5 * (A + A.T))
+    if diagonal is not None:
+        s = np.sqrt(diagonal)
+        A = M * s[:, None] * s[None, :]
+        mu, Y = np.linalg.eigh(A)  # M symmetric: the lower triangle is read
+        LY = s[:, None] * Y
+    else:
+        L = np.linalg.cholesky(0.5 * (F + F.T))
+        A = L.T @ M @ L
+        mu, Y = np.linalg.eigh(0.5 * (A + A.T))
+        LY = L @ Y
     top = float(mu[-1]) if mu.size else 0.0
     keep = mu > rtol * top if top > 0.0 else np.zeros(mu.shape, dtype=bool)
-    mu_k = mu[keep][::-1]
-    Yk = Y[:, keep][:, ::-1]
-    omega = 1.0 / np.sqrt(mu_k)
-    shapes = (L @ Yk) * omega
-    return Modes(omega, shapes, L @ Y[:, ~keep])
+    omega = 1.0 / np.sqrt(mu[keep][::-1])
+    return Modes(omega, LY[:, keep][:, ::-1] * omega, LY[:, ~keep])

@@ -68,12 +68,24 @@ def joints_system(robot: Robot, state: KinematicState, frame: str, reference_fra
     if gravity:
         dg = np.asarray(pin.computeGeneralizedGravityDerivatives(model, data, state.q))
         dg = dg[np.ix_(free, free)]
-    F = tangent_flexibility(np.diag(1.0 / c[free]), dg, f"robot {robot.name!r}")
-    J = state.frame_jacobian(frame, reference_frame)[:, free]
+    if dg is None:  # a diagonal flexibility: the joint compliances
+        cf = c[free]
+        F, diagonal = np.diag(cf), cf
+    else:
+        F, diagonal = tangent_flexibility(np.diag(1.0 / c[free]), dg, f"robot {robot.name!r}"), \
+            None
+    J = state.frame_jacobian(frame, reference_frame)
+    if free.size < robot.nv:
+        J, M = J[:, free], M[np.ix_(free, free)]
     G = J @ F
     Q = np.zeros((robot.nv, free.size))
     Q[free] = F
-    names = tuple(robot.joints[v].name for v in free)
-    units = tuple(robot.joints[v].position_unit for v in free)
-    return System(names, units, F, M[np.ix_(free, free)], G, Q, G @ J.T,
-                  massless_is_error=True, extra={"free": free})
+    names, units = _names(robot, tuple(free))
+    return System(names, units, F, M, G, Q, G @ J.T, massless_is_error=True,
+                  extra={"free": free}, F_diagonal=diagonal)
+
+
+@lru_cache(maxsize=64)
+def _names(robot: Robot, free: tuple) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    return (tuple(robot.joints[v].name for v in free),
+            tuple(robot.joints[v].position_unit for v in free))

@@ -51,6 +51,8 @@ class System:
         A massless direction is an error (method ``joints``: ``M(q)`` must be regular).
     extra : dict
         What drawing needs (element lists, node maps).
+    F_diagonal : ndarray (n,) or None
+        ``diag(F)`` when ``F`` is diagonal (joint springs without gravity: a faster solve).
     """
 
     coordinates: tuple[str, ...]
@@ -62,6 +64,7 @@ class System:
     static: np.ndarray
     massless_is_error: bool = False
     extra: dict = field(default_factory=dict)
+    F_diagonal: np.ndarray | None = None
 
 
 def tangent_flexibility(K: np.ndarray, dg: np.ndarray | None, what: str) -> np.ndarray:
