@@ -58,34 +58,12 @@ def planar_2r(k1, k2, *, L1=0.6, a1=0.25, a2=0.3, m1=8.0, m2=5.0, I1=0.2, I2=0.1
     return stiffkit.load_robot(text, stiffkit.StiffnessSpec(joints=joints, tip="tool"))
 
 
-def cantilever(length=0.5, *, section="rectangle", shear=False, rpy="0 0 0",
-               inertial: str = "") -> stiffkit.Robot:
+def cantilever(length=0.5, *, section="rectangle", shear=False, rpy="0 0 0") -> stiffkit.Robot:
     """A rigid joint (``stiffness = inf``) holding a straight steel beam of ``length`` [m]
-    along its x to a tool frame: a clamped-free cantilever."""
-    text = f"""<robot name="cantilever">
-  <link name="base"/>
-  <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
-    <origin xyz="0.1 -0.2 0.3" rpy="{rpy}"/><axis xyz="0 0 1"/>
-    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <link name="arm">{inertial}</link>
-  <joint name="t" type="fixed"><parent link="arm"/><child link="tool"/>
-    <origin xyz="{length} 0 0"/></joint>
-  <link name="tool"/>
-</robot>"""
-    sec = {"circle": "{ shape = 'circle', diameter = 0.03 }",
-           "rectangle": "{ shape = 'rectangle', width = 0.02, height = 0.05 }",
-           "square": "{ shape = 'rectangle', width = 0.05, height = 0.05 }"}[section]
-    toml = f"""
-[joints.j]
-stiffness = inf
-[links.arm]
-material = "steel"
-section = {sec}
-shear = {str(shear).lower()}
-[tip]
-frame = "tool"
-"""
-    return stiffkit.load_robot(text, stiffkit.StiffnessSpec.from_toml(toml))
+    along its x to a tool frame: a clamped-free cantilever (tests/test_vjm.py's arm)."""
+    from test_vjm import one_link_arm
+
+    return one_link_arm(length=length, rpy=rpy, shear=shear, section=section)
 
 
 def bending_groups(result, length: float) -> np.ndarray:

@@ -101,7 +101,7 @@ def test_method_limits(ur5):
     fanuc = stiffkit.load_robot("fanuc_r2000ic")
     with pytest.raises(SpecMissing, match="mass='beams'.*no link with a section"):
         modal(fanuc, np.zeros(6), mass="beams")
-    with pytest.raises(InputError, match="every joint of 'cantilever' is rigid"):
+    with pytest.raises(InputError, match="every joint of 'one' is rigid"):
         modal(cantilever(0.3), [0.0])
     bare = stiffkit.load_robot("ur5", spec=None).with_spec(None)
     with pytest.raises(SpecMissing, match="no stiffness spec"):

@@ -12,15 +12,9 @@ OpenSeesPy runs in a subprocess with ``LD_LIBRARY_PATH=<site-packages>/openseesp
 (see tests/test_msa_opensees.py).
 """
 
-import importlib.util
-import json
-import os
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
+from opensees_peer import run_opensees
 
 import stiffkit
 from stiffkit.modal import modal
@@ -163,17 +157,7 @@ def _names(robot):
 
 
 def _run(model):
-    spec = importlib.util.find_spec("openseespylinux")
-    if importlib.util.find_spec("openseespy") is None or spec is None:
-        pytest.skip("openseespy is not installed (pip install openseespy) - peer check skipped")
-    lib = Path(spec.submodule_search_locations[0]) / "lib"
-    env = dict(os.environ)
-    env["LD_LIBRARY_PATH"] = f"{lib}{os.pathsep}{env.get('LD_LIBRARY_PATH', '')}"
-    proc = subprocess.run([sys.executable, "-c", SCRIPT], input=json.dumps(model),
-                          capture_output=True, text=True, env=env, timeout=120, check=False)
-    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT")]
-    assert proc.returncode == 0 and lines, f"OpenSees failed:\n{proc.stdout}\n{proc.stderr}"
-    return np.sqrt(np.array(json.loads(lines[-1][len("RESULT"):])))
+    return np.sqrt(np.array(run_opensees(SCRIPT, model)))
 
 
 @pytest.mark.parametrize("mass,beam_mass", [("urdf", "consistent"), ("beams", "consistent"),

@@ -28,6 +28,19 @@ def test_serial_msa_equals_vjm(name, q, rf):
     np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-9 * np.abs(a).max())
 
 
+@pytest.mark.parametrize("q", [0.0, 0.3, -2.0])
+def test_rectangle_section_axes_turn_with_the_link(q):
+    """A rectangular section's default axes are fixed in its link (stiffkit.links picks them in
+    the link's joint frame): msa equals vjm at every joint angle, not only where the link's
+    frame happens to align with the world (msa used to pick them in world axes at q)."""
+    from test_vjm import one_link_arm
+
+    robot = one_link_arm(section="rectangle", k=2.0e4)
+    a = stiffkit.cartesian_stiffness(robot, [q], method="vjm").compliance
+    b = stiffkit.cartesian_stiffness(robot, [q], method="msa").compliance
+    np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-9 * np.abs(a).max())
+
+
 @pytest.mark.parametrize("name, q", CASES)
 @pytest.mark.parametrize("gravity", [None, "lumped", "distributed"])
 def test_serial_msa_equals_vjm_under_loads(name, q, gravity):
