@@ -9,8 +9,9 @@ its link's centre line, as ``vjm`` splits its segments there). Masses, global DO
 
 - each URDF link inertia as a 6x6 nodal mass at its centre of mass (``diag(m I, R I_c Rᵀ)``),
   the payload as a point mass at the result frame's node;
-- under ``mass="beams"`` every beam element cut into ``beam_elements`` pieces with its lumped
-  or consistent element mass (:mod:`.beam_mass`) rotated to global axes (``Tᵀ M_e T``), in
+- under ``mass="beams"`` every beam element cut into ``beam_elements`` pieces
+  (:func:`stiffkit.msa.subdivide`, build_structure's ``mesh``) with its lumped or consistent
+  element mass (:mod:`.beam_mass`) rotated to global axes (``Tᵀ M_e T``), in
   place of the URDF inertia of the links with a beam;
 - a joint's reflected armature on the relative rotation (translation) of its two nodes along
   its axis, ``n² I_m (θ_b − θ_a)·a``.
@@ -31,7 +32,7 @@ from ..frames import LOCAL
 from ..links import link_inertias
 from ..loads import PointLoad
 from ..methods.msa import build_structure
-from ..msa import Analysis, FrameElements, Structure
+from ..msa import Analysis
 from ..msa.dofs import DOF_NAMES
 from ..robot import Robot
 from ..state import KinematicState
@@ -39,36 +40,7 @@ from .beam_mass import beam_mass_matrix
 from .bodies import armature, beam_links, rigid_bodies
 from .system import System
 
-__all__ = ["msa_system", "subdivide"]
-
-
-def subdivide(structure: Structure, pieces: int, line_elements: dict) -> tuple[Structure, dict]:
-    """Every beam element cut into ``pieces`` equal elements (same axes); new nodes appended,
-    old node indices kept. Returns the structure and each link's new element indices."""
-    if pieces == 1 or structure.n_elements == 0:
-        return structure, dict(line_elements)
-    el = structure.elements
-    nodes = [np.asarray(structure.nodes)]
-    n_next = structure.n_nodes
-    conn, src = [], []
-    for e, (a, b) in enumerate(el.connectivity):
-        xa, xb = structure.nodes[a], structure.nodes[b]
-        inner = xa + np.arange(1, pieces)[:, None] / pieces * (xb - xa)
-        ids = [int(a), *range(n_next, n_next + pieces - 1), int(b)]
-        nodes.append(inner)
-        n_next += pieces - 1
-        conn += list(zip(ids[:-1], ids[1:], strict=True))
-        src += [e] * pieces
-    src = np.array(src)
-    new = FrameElements(np.array(conn), **{k: getattr(el, k)[src] for k in
-                                           ("E", "G", "A", "Iy", "Iz", "J")},
-                        reference=structure.rotations[src, 1])
-    out = Structure(np.vstack(nodes), new, joints=structure.joints, supports=structure.supports,
-                    rigid_links=structure.rigid_links)
-    index = {e: np.flatnonzero(src == e) for e in range(len(el))}
-    lines = {link: np.concatenate([index[int(e)] for e in els]) if len(els) else els
-             for link, els in line_elements.items()}
-    return out, lines
+__all__ = ["msa_system"]
 
 
 def _mass_points(robot: Robot) -> list[PointLoad]:
@@ -161,8 +133,8 @@ def msa_system(robot: Robot, state: KinematicState, frame: str, reference_frame:
             f"link(s) {', '.join(sheared)} have shear = true: msa's beam elements are "
             "Euler–Bernoulli; use method 'vjm' for Timoshenko links")
     loads = _mass_points(robot)
-    rs = build_structure(robot, state, frame, loads)
-    structure, lines = subdivide(rs.structure, int(beam_elements), rs.line_elements)
+    rs = build_structure(robot, state, frame, loads, mesh=int(beam_elements))
+    structure, lines = rs.structure, rs.line_elements
     analysis = Analysis(structure)
     Mf = _assemble_masses(robot, state, rs, structure, lines, loads, mass=mass,
                           payload=payload, beam_mass=beam_mass, use_armature=use_armature)
