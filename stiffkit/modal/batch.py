@@ -94,7 +94,7 @@ def _joints(robot: Robot, q: np.ndarray, frame: str, J: np.ndarray | None, paylo
     out = {"first_frequency": freq[:, 0]}
     if J is not None:
         # tool motion per mode along world x, y, z: J F^{1/2} y (its square: the share)
-        T = np.einsum("nij,j,njr->nir", J[:, :3, free], s, Y)
+        T = np.matmul(J[:, :3, free] * s, Y)
         dyn = np.isfinite(freq)
         for k, a in enumerate("xyz"):
             out[f"first_frequency_{a}"] = _directional(freq, np.where(dyn, T[:, k] ** 2, 0.0))

@@ -12,6 +12,7 @@ joint that moves no inertia raises :class:`~stiffkit.errors.MissingInertia`.
 
 from __future__ import annotations
 
+import threading
 from functools import lru_cache
 
 import numpy as np
@@ -26,9 +27,17 @@ from .system import System, tangent_flexibility
 __all__ = ["joints_system", "modal_model"]
 
 
-@lru_cache(maxsize=32)
 def modal_model(robot: Robot, frame: str, mass: str, payload: float):
     """The robot's Pinocchio model with the mass model's inertias (a copy when they differ)."""
+    return _modal_model(robot, frame, mass, payload).model
+
+
+@lru_cache(maxsize=32)
+def _modal_model(robot: Robot, frame: str, mass: str, payload: float) -> ThreadData:
+    return ThreadData(_build_model(robot, frame, mass, payload))
+
+
+def _build_model(robot: Robot, frame: str, mass: str, payload: float):
     beams = beam_links(robot, mass)
     if not beams and payload == 0.0:
         return robot.model
@@ -47,6 +56,21 @@ def modal_model(robot: Robot, frame: str, mass: str, payload: float):
     return model
 
 
+class ThreadData:
+    """Pinocchio data of one model, made once per thread (``createData`` of an extended model
+    costs milliseconds); every algorithm used here overwrites what it reads."""
+
+    def __init__(self, model):
+        self.model = model
+        self._local = threading.local()
+
+    def get(self):
+        data = getattr(self._local, "data", None)
+        if data is None:
+            data = self._local.data = self.model.createData()
+        return data
+
+
 def symmetric(M_upper: np.ndarray) -> np.ndarray:
     """Pinocchio's ``crba`` fills the upper triangle: the full symmetric matrix."""
     U = np.triu(M_upper)
@@ -61,8 +85,8 @@ def joints_system(robot: Robot, state: KinematicState, frame: str, reference_fra
     joint_compliances`)."""
     c = joint_compliances(robot) if compliances is None else compliances
     free = np.flatnonzero(c > 0.0)
-    model = modal_model(robot, frame, mass, payload)
-    data = model.createData()
+    holder = _modal_model(robot, frame, mass, payload)
+    model, data = holder.model, holder.get()
     M = symmetric(pin.crba(model, data, state.q)) + np.diag(armature(robot, use_armature))
     dg = None
     if gravity:

@@ -35,7 +35,7 @@ from ..robot import Robot
 from ..virtual_model import VirtualModel, build_virtual_model
 from .beam_mass import beam_mass_matrix
 from .bodies import armature, beam_links, line_inertia
-from .joints_model import symmetric
+from .joints_model import ThreadData, symmetric
 from .system import System, tangent_flexibility
 
 __all__ = ["vjm_system", "vjm_modal_model", "VjmModalModel"]
@@ -52,6 +52,13 @@ class VjmModalModel:
     vm: VirtualModel
     model: object
     consistent: tuple
+    flexibility: np.ndarray
+    datas: ThreadData
+
+    def data(self):
+        """Pinocchio data of :attr:`model` for this thread (made once: ``createData`` of an
+        extended model costs milliseconds)."""
+        return self.datas.get()
 
 
 def _beam_piece_matrices(robot: Robot, e, beam_mass: str):
@@ -125,7 +132,9 @@ def vjm_modal_model(robot: Robot, frame: str, mass: str, beam_mass: str, beam_el
         fr = model.frames[vm.frame_id]
         model.appendBodyToJoint(fr.parentJoint, pin.Inertia(payload, np.array(
             fr.placement.translation), np.zeros((3, 3))), pin.SE3.Identity())
-    return VjmModalModel(vm, model, tuple(consistent))
+    return VjmModalModel(vm, model, tuple(consistent),
+                         tangent_flexibility(np.asarray(vm.stiffness), None, robot.name),
+                         ThreadData(model))
 
 
 def _node_jacobian(model, data, joint: int, node: pin.SE3) -> np.ndarray:
@@ -150,7 +159,7 @@ def vjm_system(robot: Robot, q: np.ndarray, frame: str, reference_frame: str, *,
     vm, model = mm.vm, mm.model
     A = np.asarray(vm.selection)
     z0 = vm.configuration(q)
-    data = model.createData()
+    data = mm.data()
     M = A.T @ symmetric(pin.crba(model, data, z0)) @ A
     rf = pin.LOCAL if reference_frame == "LOCAL" else pin.LOCAL_WORLD_ALIGNED
     J = np.asarray(pin.computeFrameJacobian(model, data, z0, vm.frame_id, rf)).reshape(
@@ -166,7 +175,8 @@ def vjm_system(robot: Robot, q: np.ndarray, frame: str, reference_frame: str, *,
     dg = None
     if gravity:
         dg = A.T @ np.asarray(pin.computeGeneralizedGravityDerivatives(model, data, z0)) @ A
-    F = tangent_flexibility(np.asarray(vm.stiffness), dg, f"robot {robot.name!r}")
+    F = mm.flexibility if dg is None else tangent_flexibility(np.asarray(vm.stiffness), dg,
+                                                               f"robot {robot.name!r}")
     G = J @ F
     Q = np.zeros((robot.nv, vm.n_unknowns))
     Q[vm.joint_unknowns] = F[:nj]
