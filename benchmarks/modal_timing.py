@@ -33,7 +33,7 @@ Q = np.array([0.3, -1.2, 1.5, -1.9, -1.57, 0.4])
 def _best_interleaved(fns: dict, repeat: int, inner: int = 1) -> dict:
     """Best time per call [s] of each function, runs alternating between them."""
     best = {k: np.inf for k in fns}
-    for k, f in fns.items():  # warm-up (caches, imports)
+    for f in fns.values():  # warm-up (caches, imports)
         f()
     for _ in range(repeat):
         for k, f in fns.items():

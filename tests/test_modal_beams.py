@@ -52,7 +52,7 @@ def test_cantilever_euler_bernoulli_converges(method):
 def test_cantilever_axial_and_torsion():
     """Clamped-free bar and shaft: ω_n = (2n−1)π/(2L) √(E/ρ) and √(G J/(ρ I_p)) (a circle:
     J = I_p). Linear elements converge as h² (4x per halving); 64 consistent elements are
-    within 1e-3 for the first three."""
+    within 1e-3 for the first three (msa here; vjm equals it, test_vjm_equals_msa...)."""
     robot = cantilever(L, section="circle")
     ls = robot.spec.links["arm"]
     s, m = ls.section, ls.material
@@ -61,7 +61,7 @@ def test_cantilever_axial_and_torsion():
     torsion = (2 * n - 1) * np.pi / (2 * L) * np.sqrt(m.G * s.J / (m.density * (s.Iy + s.Iz)))
     err = []
     for ne in (32, 64):
-        r = modal(robot, [0.0], method="vjm", mass="beams", beam_elements=ne,
+        r = modal(robot, [0.0], method="msa", mass="beams", beam_elements=ne,
                   reference_frame="LOCAL")
         g = bending_groups(r, L)
         err.append([r.frequencies[g == 0][:3] / axial - 1,

@@ -116,19 +116,25 @@ def test_mode_ghost_moves_like_the_tool_shape(ur5, method):
                                    REACH_FRACTION * ur5.length_scale, rtol=1e-3)
 
 
-def test_show_mode_static_html(ur5, tmp_path):
-    """The mode in meshcat: the frequency in the legend, the animation in the static page."""
+def test_show_mode_static_html(tmp_path):
+    """The mode in meshcat: the frequency in the legend, the animation in the static page
+    (the FANUC model draws simple shapes: a light page)."""
     pytest.importorskip("meshcat")
+    import umsgpack
+
     from stiffkit.modal import show_mode
     from stiffkit.viz import Viewer
 
-    r = modal(ur5, UR5_Q, method="vjm", damping=0.03)
-    with Viewer(ur5, server=False) as v:
-        ov = show_mode(v, r, 1)
+    fanuc = stiffkit.load_robot("fanuc_r2000ic")
+    r = modal(fanuc, np.radians([0, 20, -10, 0, 30, 0]), damping=0.03)
+    with Viewer(fanuc, server=False) as v:
+        ov = show_mode(v, r, 1, frames=6)
         html = v.static_html()
         path = v.save_html(tmp_path / "mode.html")
+        kinds = [umsgpack.unpackb(c)["type"] for c in v.window.commands()]
+        with pytest.raises(stiffkit.InputError, match="mode 6 does not exist"):
+            show_mode(v, r, 6)
+    assert kinds[-1] == "set_animation"  # the swinging ghost is part of the static page
     assert f"mode 2: {r.frequencies[1]:.4g} Hz" in ov.legend[0][1]
-    assert f"mode 2: {r.frequencies[1]:.4g} Hz" in html and path.stat().st_size > 1e5
+    assert f"mode 2: {r.frequencies[1]:.4g} Hz" in html and path.stat().st_size > 1e4
     assert ov.ghost is not None and ov.labels[0].text == f"f2 = {r.frequencies[1]:.4g} Hz"
-    with pytest.raises(stiffkit.InputError, match="mode 30 does not exist"):
-        show_mode(Viewer(ur5, server=False), r, 30)

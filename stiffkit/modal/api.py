@@ -59,6 +59,8 @@ def _check_options(robot, method, mass, gravity, beam_mass, beam_elements, paylo
         raise InputError(f"beam_elements must be a positive integer, got {beam_elements!r}")
     if payload is None:
         payload = 0.0
+    if isinstance(payload, bool):
+        raise InputError(f"payload must be a mass in kg, got {payload!r}")
     try:
         payload = float(payload)
     except (TypeError, ValueError):
