@@ -136,6 +136,16 @@ def test_timoshenko_cantilever_converges(beam_mass):
                                  else [5e-4, 2e-3, 3e-3])
 
 
+@pytest.mark.parametrize("beam_mass", ["consistent", "lumped"])
+def test_timoshenko_vjm_equals_msa(beam_mass):
+    """A Timoshenko cantilever: vjm's exact shear cantilevers and msa's Timoshenko frame
+    elements, with the same shear-deformable masses, give the same frequencies."""
+    robot = cantilever(0.25, section="rectangle", shear=True, rpy="0.4 -0.7 1.1")
+    a = modal(robot, [0.3], method="vjm", mass="beams", beam_mass=beam_mass, beam_elements=6)
+    b = modal(robot, [0.3], method="msa", mass="beams", beam_mass=beam_mass, beam_elements=6)
+    np.testing.assert_allclose(a.frequencies, b.frequencies, rtol=1e-9)
+
+
 def _hermite(L, xi):
     """Shape functions of (v1, θ1, v2, θ2) and their x-derivatives at ξ = x/L."""
     N = np.array([1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3,

@@ -92,12 +92,10 @@ def test_bad_configuration(ur5):
 
 
 def test_method_limits(ur5):
-    """msa has no gravity stiffness and no shear; beams need a section; the joints method
-    needs an elastic joint."""
+    """msa has no gravity stiffness; beams need a section; the joints method needs an elastic
+    joint."""
     with pytest.raises(NotImplementedMethod, match="gravity=True.*'joints' and 'vjm'"):
         modal(ur5, UR5_Q, method="msa", gravity=True)
-    with pytest.raises(NotImplementedMethod, match="shear = true.*use method 'vjm'"):
-        modal(cantilever(0.3, shear=True), [0.0], method="msa", mass="beams")
     fanuc = stiffkit.load_robot("fanuc_r2000ic")
     with pytest.raises(SpecMissing, match="mass='beams'.*no link with a section"):
         modal(fanuc, np.zeros(6), mass="beams")

@@ -29,14 +29,14 @@ import pinocchio as pin
 
 from ..core.beams import beam_frame_rotation
 from ..errors import MissingInertia
-from ..links import centre_line
+from ..links import centre_line, section_y_axis, shear_areas
 from ..loads import _beam_links
 from ..robot import Robot
 from ..virtual_model import joint_body_inertias
-from .beam_mass import segment_inertia
+from .beam_mass import beam_mass_matrix, segment_inertia
 
-__all__ = ["MASS_MODELS", "rigid_bodies", "beam_links", "line_inertia", "armature",
-           "check_moving_inertia", "y_hint"]
+__all__ = ["MASS_MODELS", "rigid_bodies", "beam_links", "line_inertia", "piece_mass",
+           "armature", "check_moving_inertia"]
 
 MASS_MODELS = ("urdf", "beams")
 
@@ -52,30 +52,39 @@ def rigid_bodies(robot: Robot, joint_id: int, mass: str) -> list[tuple[str, pin.
     return [(n, Y) for n, Y in joint_body_inertias(robot, joint_id) if n not in skip]
 
 
-def y_hint(robot: Robot, link: str) -> np.ndarray | None:
-    """The spec's ``y_axis`` of a link's section in its joint's frame (None: the default)."""
-    spec = robot.spec.links[link]
-    if spec.y_axis is None:
-        return None
-    return robot.model.frames[robot.link_frame_id(link)].placement.rotation @ spec.y_axis
-
-
 def line_inertia(robot: Robot, link: str, points: np.ndarray) -> pin.Inertia:
     """Inertia (joint frame) of a link's beam along the polyline ``points`` [m, joint frame],
     as a rigid body: ``ρ A`` per length, each straight piece with its section's rotary
-    inertia (:func:`~stiffkit.modal.beam_mass.segment_inertia`)."""
+    inertia (:func:`~stiffkit.modal.beam_mass.segment_inertia`), its axes by the link's section
+    rule (:func:`~stiffkit.links.section_y_axis`)."""
     ls = robot.spec.links[link]
     sec, rho = ls.section, ls.material.density
     total = pin.Inertia.Zero()
-    hint = y_hint(robot, link)
     for a, b in zip(points[:-1], points[1:], strict=True):
         L = float(np.linalg.norm(b - a))
         if L < 1e-9:
             continue
         m, I_local = segment_inertia(L, rho, sec.area, sec.Iy, sec.Iz)
-        R = beam_frame_rotation(b - a, hint)
+        R = beam_frame_rotation(b - a, section_y_axis(robot, link, b - a))
         total = total + pin.Inertia(m, 0.5 * (a + b), R @ I_local @ R.T)
     return total
+
+
+def piece_mass(robot: Robot, link: str, length: float, kind: str) -> np.ndarray:
+    """12x12 local mass matrix [kg, kg·m, kg·m²] of a piece ``length`` [m] of ``link``'s beam
+    (:func:`~stiffkit.modal.beam_mass.beam_mass_matrix`): with the section's rotary inertia and
+    the shear-deformable shape functions when the link is a Timoshenko beam (``shear = true``,
+    shear parameters ``Φ = 12 E I / (G A_s L²)`` from :func:`~stiffkit.links.shear_areas`)."""
+    ls = robot.spec.links[link]
+    sec, mat = ls.section, ls.material
+    areas = shear_areas(robot, link)
+    phi = (0.0, 0.0)
+    if areas is not None and kind == "consistent":
+        L2 = length * length
+        phi = (12 * mat.E * sec.Iz / (mat.G * areas[0] * L2),
+               12 * mat.E * sec.Iy / (mat.G * areas[1] * L2))
+    return beam_mass_matrix(length, mat.density, sec.area, sec.Iy, sec.Iz, kind=kind,
+                            rotary=areas is not None, shear=phi)
 
 
 def beam_inertia(robot: Robot, link: str) -> pin.Inertia:

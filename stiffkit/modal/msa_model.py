@@ -18,8 +18,9 @@ its link's centre line, as ``vjm`` splits its segments there). Masses, global DO
 
 The reduced mass ``M_r = Tᵀ M T`` is non-zero on few unknowns (the *mass DOFs*); the massless
 rest is condensed exactly with the factorised ``K_r``: the modal problem is solved on the mass
-DOFs with the flexibility ``F_mm = (K_r⁻¹)_mm``. Shear deformation (Timoshenko) and gravity
-stiffness are ``vjm`` only here.
+DOFs with the flexibility ``F_mm = (K_r⁻¹)_mm``. Timoshenko links (``shear = true``) get
+msa's Timoshenko elements and the shear-deformable mass matrix with rotary inertia, as in
+``vjm``; the geometric stiffness of gravity is ``vjm`` and ``joints`` only.
 """
 
 from __future__ import annotations
@@ -36,8 +37,7 @@ from ..msa import Analysis
 from ..msa.dofs import DOF_NAMES
 from ..robot import Robot
 from ..state import KinematicState
-from .beam_mass import beam_mass_matrix
-from .bodies import armature, beam_links, rigid_bodies
+from .bodies import armature, beam_links, piece_mass, rigid_bodies
 from .system import System
 
 __all__ = ["msa_system"]
@@ -97,11 +97,8 @@ def _assemble_masses(robot, state, rs, structure, lines, loads, *, mass, payload
     if payload > 0.0:
         sink.add(_node_dofs(rs.tip)[:3], payload * np.eye(3))
     for link in beam_links(robot, mass).values():
-        ls = robot.spec.links[link]
-        sec, rho = ls.section, ls.material.density
         for e in lines.get(link, ()):
-            Ml = beam_mass_matrix(structure.lengths[e], rho, sec.area, sec.Iy, sec.Iz,
-                                  kind=beam_mass, rotary=False)
+            Ml = piece_mass(robot, link, float(structure.lengths[e]), beam_mass)
             T = np.kron(np.eye(4), structure.rotations[e])
             a, b = structure.elements.connectivity[e]
             sink.add(np.concatenate([_node_dofs(a), _node_dofs(b)]), T.T @ Ml @ T)
@@ -126,12 +123,6 @@ def msa_system(robot: Robot, state: KinematicState, frame: str, reference_frame:
         raise NotImplementedMethod(
             "the geometric stiffness of self-weight (gravity=True) is modelled by methods "
             "'joints' and 'vjm'; method 'msa' takes gravity=False")
-    sheared = [n for n, ls in (robot.spec.links.items() if robot.spec else ())
-               if ls.section is not None and ls.shear]
-    if sheared:
-        raise NotImplementedMethod(
-            f"link(s) {', '.join(sheared)} have shear = true: msa's beam elements are "
-            "Euler–Bernoulli; use method 'vjm' for Timoshenko links")
     loads = _mass_points(robot)
     rs = build_structure(robot, state, frame, loads, mesh=int(beam_elements))
     structure, lines = rs.structure, rs.line_elements

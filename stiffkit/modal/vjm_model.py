@@ -33,8 +33,7 @@ import pinocchio as pin
 
 from ..robot import Robot
 from ..virtual_model import VirtualModel, build_virtual_model
-from .beam_mass import beam_mass_matrix
-from .bodies import armature, beam_links, line_inertia
+from .bodies import armature, beam_links, line_inertia, piece_mass
 from .joints_model import ThreadData, symmetric
 from .system import System, tangent_flexibility
 
@@ -62,21 +61,11 @@ class VjmModalModel:
 
 
 def _beam_piece_matrices(robot: Robot, e, beam_mass: str):
-    ls = robot.spec.links[e.owner]
-    sec, mat = ls.section, ls.material
-    rho, L = mat.density, e.length
-    lumped = beam_mass_matrix(L, rho, sec.area, sec.Iy, sec.Iz, kind="lumped",
-                              rotary=ls.shear)
-    delta = None
-    if beam_mass == "consistent":
-        phi = (0.0, 0.0)
-        if ls.shear:
-            ky, kz = sec.shear_coefficients(mat.poisson_ratio)
-            phi = (12 * mat.E * sec.Iz / (ky * mat.G * sec.area * L * L),
-                   12 * mat.E * sec.Iy / (kz * mat.G * sec.area * L * L))
-        delta = beam_mass_matrix(L, rho, sec.area, sec.Iy, sec.Iz, kind="consistent",
-                                 rotary=ls.shear, shear=phi) - lumped
-    return lumped, delta
+    """The lumped matrix of a beam piece and, for consistent mass, consistent minus lumped."""
+    lumped = piece_mass(robot, e.owner, e.length, "lumped")
+    if beam_mass != "consistent":
+        return lumped, None
+    return lumped, piece_mass(robot, e.owner, e.length, "consistent") - lumped
 
 
 def _covered_tail(points: np.ndarray, covered: float) -> np.ndarray | None:
