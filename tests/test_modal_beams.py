@@ -238,6 +238,22 @@ def test_vjm_equals_msa_on_a_serial_arm(ur5, kw):
                                atol=1e-7 * np.abs(a.joint_shapes[:, sep]).max())
 
 
+@pytest.mark.parametrize("kw", [{}, {"mass": "beams", "beam_elements": 3},
+                                {"mass": "beams", "beam_mass": "lumped", "payload": 1.5}])
+def test_vjm_equals_msa_on_the_spatial_arm(kw):
+    """tests/spatial_arm.py: tilted axes, a prismatic joint (both signs of its coordinate),
+    bearings, a polyline link, rectangle, box (Timoshenko) and tube sections: vjm and msa give
+    the same frequencies."""
+    from spatial_arm import spatial_arm
+
+    robot = spatial_arm()
+    for q3 in (0.1, -0.15):
+        q = np.array([0.2, -0.3, q3, 0.5])
+        a = modal(robot, q, method="vjm", **kw)
+        b = modal(robot, q, method="msa", **kw)
+        np.testing.assert_allclose(a.frequencies, b.frequencies, rtol=1e-8)
+
+
 def test_massless_beams_are_exact_with_one_element(ur5):
     """With mass='urdf' the beams carry no mass: cutting them into more elements adds only
     massless directions (condensed exactly), the frequencies do not change."""
