@@ -10,8 +10,8 @@ from __future__ import annotations
 import json
 import sys
 
-import numpy as np
-
+from .._cli_args import check_output, finite_float, number_list, plain_int
+from .._cli_joints import add_configuration_options, limit_warnings_hidden, read_configuration
 from ..errors import InputError
 
 __all__ = ["add_modal_parsers", "modal_command"]
@@ -29,22 +29,22 @@ def add_modal_parsers(subparsers) -> None:
     s.add_argument("robot", metavar="ROBOT",
                    help="URDF file, bundled model name or example-robot-data name")
     s.add_argument("--spec", metavar="FILE", help="stiffness spec (TOML)")
-    s.add_argument("--q", metavar="V,V,...", help="configuration [rad or m]")
-    s.add_argument("--q-deg", metavar="V,V,...", help="configuration [deg] (revolute joints)")
+    add_configuration_options(s)
     s.add_argument("--method", choices=("joints", "vjm", "msa"), default="joints")
     s.add_argument("--mass", choices=("urdf", "beams"), default="urdf",
                    help="URDF inertias (beams massless) or the beams' own mass")
     s.add_argument("--beam-mass", choices=("consistent", "lumped"), default="consistent")
-    s.add_argument("--beam-elements", type=int, metavar="N",
+    s.add_argument("--beam-elements", type=plain_int, metavar="N",
                    help="elements per straight beam piece (default 4 with --mass beams)")
     s.add_argument("--gravity", action="store_true",
                    help="add the geometric stiffness of self-weight (and payload)")
-    s.add_argument("--payload", type=float, metavar="KG", help="point mass at the frame [kg]")
+    s.add_argument("--payload", type=finite_float, metavar="KG",
+                   help="point mass at the frame [kg]")
     s.add_argument("--damping", metavar="ZETA[,ZETA...]",
                    help="modal damping ratio(s) (default: the spec's [damping])")
     s.add_argument("--frame", metavar="NAME", help="tool frame (default: the spec's tip)")
     s.add_argument("--reference-frame", choices=tuple(_REFERENCE), default="world-aligned")
-    s.add_argument("--modes", type=int, metavar="N", help="show the lowest N modes")
+    s.add_argument("--modes", type=plain_int, metavar="N", help="show the lowest N modes")
     s.add_argument("--frf", metavar="FMIN:FMAX",
                    help="tool-point receptance over FMIN..FMAX [Hz] (log grid)")
     s.add_argument("--plot", metavar="PNG", help="with --frf: write its Bode plot")
@@ -63,26 +63,25 @@ def _frf_range(text: str) -> tuple[float, float]:
 
 def modal_command(args) -> int:
     """Handler of ``stiffkit modal``."""
-    from ..cli import _floats, _load
+    from ..cli import _load
     from .api import modal
 
     if args.plot and not args.frf:
         raise InputError("--plot draws the frequency response: give --frf FMIN:FMAX [Hz]")
     if args.modes is not None and args.modes < 1:
         raise InputError(f"--modes must be a positive number of modes, got {args.modes}")
+    check_output(args.plot, overwrite=True)
     robot = _load(args)
-    if (args.q is None) == (args.q_deg is None):
-        raise InputError("give the configuration with exactly one of --q (rad) or --q-deg (deg)")
-    q = np.array(_floats(args.q, "--q") if args.q is not None
-                 else np.radians(_floats(args.q_deg, "--q-deg")))
+    q, hinted = read_configuration(robot, q=args.q, q_deg=args.q_deg)
     damping = None
     if args.damping is not None:
-        values = _floats(args.damping, "--damping")
+        values = number_list(args.damping, "--damping")
         damping = values[0] if len(values) == 1 else values
-    r = modal(robot, q, method=args.method, mass=args.mass, gravity=args.gravity,
-              frame=args.frame, reference_frame=_REFERENCE[args.reference_frame],
-              payload=args.payload, damping=damping, beam_mass=args.beam_mass,
-              beam_elements=args.beam_elements)
+    with limit_warnings_hidden(hinted):
+        r = modal(robot, q, method=args.method, mass=args.mass, gravity=args.gravity,
+                  frame=args.frame, reference_frame=_REFERENCE[args.reference_frame],
+                  payload=args.payload, damping=damping, beam_mass=args.beam_mass,
+                  beam_elements=args.beam_elements)
     frf = None
     if args.frf:
         lo, hi = _frf_range(args.frf)
