@@ -334,8 +334,8 @@ def _parser() -> argparse.ArgumentParser:
     from .design.cli import add_optimize_parser
     from .identification.cli import add_identify_parsers
     from .maps.cli import add_map_parsers  # light: imports no xarray/dask/matplotlib
-    from .task.cli import add_task_parsers
     from .modal.cli import add_modal_parsers
+    from .task.cli import add_task_parsers
     from .viz.cli import add_view_parser
     from .viz.explore_cli import add_explore_parser
 
