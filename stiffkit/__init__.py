@@ -54,9 +54,11 @@ from .stiffness import cartesian_compliance, cartesian_stiffness, deflection
 
 __version__ = "0.1.0"
 
-#: Imported on first use (``stiffkit.modal`` is the vibration subpackage, callable as
-#: ``stiffkit.modal(robot, q, ...)``; see :mod:`stiffkit.modal`).
-_LAZY = {"modal": ("modal", None), "ModalResult": ("modal", "ModalResult"),
+#: Imported on first use so that ``import stiffkit`` stays light: ``stiffkit.stiffness_map``
+#: (:func:`stiffkit.maps.stiffness_map`) and ``stiffkit.modal``, the vibration subpackage,
+#: callable as ``stiffkit.modal(robot, q, ...)`` (see :mod:`stiffkit.modal`).
+_LAZY = {"stiffness_map": ("maps", "stiffness_map"), "modal": ("modal", None),
+         "ModalResult": ("modal", "ModalResult"),
          "first_frequency": ("modal", "first_frequency")}
 
 
@@ -68,6 +70,11 @@ def __getattr__(name: str):
     module, attr = _LAZY[name]
     mod = importlib.import_module(f".{module}", __name__)
     return mod if attr is None else getattr(mod, attr)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "load_robot",
@@ -122,16 +129,3 @@ __all__ = [
     "first_frequency",
 ]
 
-
-def __getattr__(name: str):
-    """``stiffkit.stiffness_map`` (:func:`stiffkit.maps.stiffness_map`), imported on first use
-    so that ``import stiffkit`` stays light."""
-    if name == "stiffness_map":
-        from .maps import stiffness_map
-
-        return stiffness_map
-    raise AttributeError(f"module 'stiffkit' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | {"stiffness_map"})
