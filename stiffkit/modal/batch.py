@@ -35,7 +35,7 @@ from .bodies import armature, check_moving_inertia
 from .eigen import MASSLESS_RTOL
 
 __all__ = ["FREQUENCY_INDEX_UNITS", "FREQUENCY_INDEX_DESCRIPTIONS", "SHARE",
-           "frequency_indices", "first_frequency_map"]
+           "frequency_indices", "lowest_frequency_along", "first_frequency_map"]
 
 #: Share of the tool's modal compliance along an axis that makes a mode count for it [-].
 SHARE = 0.05
@@ -60,8 +60,11 @@ def _directional(freq: np.ndarray, shares: np.ndarray) -> np.ndarray:
     return f.min(axis=1)
 
 
-def _joints(robot: Robot, q: np.ndarray, frame: str, J: np.ndarray | None, payload: float,
-            use_armature: bool) -> dict[str, np.ndarray]:
+def _joint_modes(robot: Robot, q: np.ndarray, frame: str, J: np.ndarray | None,
+                 payload: float, use_armature: bool):
+    """``freq`` (n, m) [Hz] ascending (``inf`` for massless directions) and, with ``J``, ``T``
+    (n, 3, m): the tool's world translation per mode scaled so that ``(dᵀ T_r)²`` is mode
+    ``r``'s share of the static compliance along ``d`` (zero for massless directions)."""
     from .joints_model import modal_model
 
     c = joint_compliances(robot)
@@ -91,14 +94,49 @@ def _joints(robot: Robot, q: np.ndarray, frame: str, J: np.ndarray | None, paylo
     with np.errstate(divide="ignore", invalid="ignore"):
         freq = np.where(mu > MASSLESS_RTOL * top, 1.0 / np.sqrt(np.maximum(mu, 1e-300)),
                         np.inf) / (2.0 * np.pi)
+    if J is None:
+        return freq, None
+    # tool motion per mode along world x, y, z: J F^{1/2} y (its square: the share)
+    T = np.matmul(J[:, :3, free] * s, Y)
+    return freq, np.where(np.isfinite(freq)[:, None, :], T, 0.0)
+
+
+def _joints(robot: Robot, q: np.ndarray, frame: str, J: np.ndarray | None, payload: float,
+            use_armature: bool) -> dict[str, np.ndarray]:
+    freq, T = _joint_modes(robot, q, frame, J, payload, use_armature)
     out = {"first_frequency": freq[:, 0]}
-    if J is not None:
-        # tool motion per mode along world x, y, z: J F^{1/2} y (its square: the share)
-        T = np.matmul(J[:, :3, free] * s, Y)
-        dyn = np.isfinite(freq)
+    if T is not None:
         for k, a in enumerate("xyz"):
-            out[f"first_frequency_{a}"] = _directional(freq, np.where(dyn, T[:, k] ** 2, 0.0))
+            out[f"first_frequency_{a}"] = _directional(freq, T[:, k] ** 2)
     return out
+
+
+def lowest_frequency_along(robot: Robot, q, directions, *, method: str = "joints",
+                           frame: str | None = None, jacobians=None, payload: float = 0.0,
+                           armature: bool = True) -> np.ndarray:
+    """The lowest natural frequency [Hz] whose mode carries at least :data:`SHARE` of the
+    tool's modal compliance along ``directions`` (n, 3) (unit vectors, world axes, one per
+    configuration of ``q`` (n, nq)), as :meth:`ModalResult.lowest_along` at each; ``inf``
+    where no mode moves the tool that way. ``jacobians`` (n, 6, nv), the frame's
+    world-aligned Jacobians, are computed when not given (method ``joints``)."""
+    frame = robot.tip_frame if frame is None else frame
+    q = np.ascontiguousarray(q, dtype=float).reshape(-1, robot.nq)
+    d = np.asarray(directions, dtype=float).reshape(len(q), 3)
+    if method == "joints":
+        if jacobians is None:
+            from ..maps.compute import FrameKinematics
+
+            jacobians = FrameKinematics(robot, frame)(q).jacobian
+        freq, T = _joint_modes(robot, q, frame, np.asarray(jacobians), float(payload),
+                               armature)
+        return _directional(freq, np.einsum("si,sir->sr", d, T) ** 2)
+    if method == "vjm":
+        from .api import modal
+
+        return np.array([modal(robot, qi, method=method, frame=frame, payload=payload,
+                               armature=armature).lowest_along(di, share=SHARE)
+                         for qi, di in zip(q, d, strict=True)])
+    raise InputError(f"frequency indices support methods joints and vjm, not {method!r}")
 
 
 def _single(robot: Robot, q: np.ndarray, method: str, frame: str, payload: float,

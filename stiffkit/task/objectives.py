@@ -18,6 +18,10 @@ objective                     value                                             
                               rotate; Khatib 1995); ``kind="operational"``:
                               :math:`n^T \Lambda_{tt} n` with
                               :math:`\Lambda = (J M^{-1} J^T)^{-1}` (rotation held)
+``FirstFrequency(n)``          the lowest natural frequency (rigid links on the       Hz       max
+                              joint springs, URDF inertias, :mod:`stiffkit.modal`);
+                              with ``direction``: the lowest whose mode carries
+                              >= 5 % of the tool's modal compliance along n
 ``Ratio(a, b)``, ``a / b``    a / b                                                 a/b      min
 ``WeightedSum``, ``w*a + b``  Σ w_i f_i                                             (a)      min
 ``CallableObjective(f)``      ``f(robot, q) -> float``, one call per configuration  given    min
@@ -31,8 +35,8 @@ Adding an objective: subclass :class:`Objective` and implement ``values(evaluati
 an :class:`~stiffkit.task.evaluation.Evaluation` (which offers the compliance, Jacobian,
 rotation, mass matrix and ``J M⁻¹ Jᵀ`` of many configurations); ``gradient(derivatives)``
 (nv,) is optional (without it, central finite differences are used). ``register_objective``
-makes it available by name to :func:`make_objective` and the command line, e.g. a first natural
-frequency from :mod:`stiffkit.modal` once it exists.
+makes it available by name to :func:`make_objective` and the command line (``first_frequency``
+is registered that way).
 """
 
 from __future__ import annotations
@@ -46,7 +50,8 @@ from ..errors import InputError
 from ..state import as_wrench
 from .evaluation import Derivatives, Evaluation, unit_direction
 
-__all__ = ["Objective", "Compliance", "Deflection", "MinStiffness", "EffectiveMass", "Ratio",
+__all__ = ["Objective", "Compliance", "Deflection", "MinStiffness", "EffectiveMass",
+           "FirstFrequency", "Ratio",
            "WeightedSum", "CallableObjective", "register_objective", "make_objective",
            "OBJECTIVES", "finite_difference_gradient"]
 
@@ -241,6 +246,44 @@ class EffectiveMass(Objective):
 
 
 @dataclass(frozen=True, eq=False)
+class FirstFrequency(Objective):
+    """The first natural frequency [Hz] (module table), maximised by default: method
+    ``joints`` (batched, :func:`stiffkit.modal.batch.frequency_indices`) or ``vjm`` (one
+    :func:`stiffkit.modal` per configuration); ``payload`` [kg] a point mass at the frame's
+    origin. With ``direction`` the lowest frequency along it
+    (:func:`stiffkit.modal.batch.lowest_frequency_along`; ``inf`` where no mode moves the
+    tool that way). No analytic gradient (central differences)."""
+
+    direction: object = None
+    method: str | None = None
+    payload: float = 0.0
+    sense: str = "max"
+    name: str = field(default="first_frequency", init=False)
+    unit: str = field(default="Hz", init=False)
+
+    def __post_init__(self) -> None:
+        if self.direction is not None:
+            object.__setattr__(self, "direction", unit_direction(self.direction))
+        p = self.payload
+        if isinstance(p, bool) or not isinstance(p, (int, float)) or not p >= 0.0 \
+                or not np.isfinite(p):
+            raise InputError(f"payload must be a mass >= 0 [kg], got {p!r}")
+        _check_sense(self.sense)
+
+    def values(self, ev):
+        from ..modal.batch import frequency_indices, lowest_frequency_along
+
+        method = self.method or ev.method
+        jac = ev.jacobian if method == "joints" else None
+        if self.direction is None:
+            return frequency_indices(ev.robot, ev.q, method=method, frame=ev.frame,
+                                     payload=self.payload, directions=False)["first_frequency"]
+        return lowest_frequency_along(ev.robot, ev.q, ev.direction(self.direction),
+                                      method=method, frame=ev.frame, jacobians=jac,
+                                      payload=self.payload)
+
+
+@dataclass(frozen=True, eq=False)
 class Ratio(Objective):
     """``a / b`` [unit a / unit b]; e.g. compliance over effective mass along the drill axis:
     the breakthrough surge speed of a drill under thrust ``F`` is ``F·sqrt(c/m)`` (the spring
@@ -365,6 +408,7 @@ register_objective("deflection", lambda direction=None, loaded=False, **_:
                    Deflection(None, direction, loaded))
 register_objective("k_min", lambda **_: MinStiffness())
 register_objective("effective_mass", lambda direction="axis", **_: EffectiveMass(direction))
+register_objective("first_frequency", lambda direction=None, **_: FirstFrequency(direction))
 register_objective("surge", lambda direction="axis", **_: Ratio(Compliance(direction),
                                                                 EffectiveMass(direction)))
 
