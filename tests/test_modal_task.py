@@ -110,3 +110,88 @@ def test_posture_cli_first_frequency(capsys):
     ref = optimize_posture(robot, pose_of(robot, UR5_Q), free_axis="x",
                            objective="first_frequency", reference=UR5_Q)
     assert d["value"] == pytest.approx(ref.value, rel=1e-9)
+
+
+def test_stiffness_map_frequencies_equal_single_modal_calls(ur5, tmp_path):
+    """stiffness_map(frequencies=True), in memory and through a NetCDF file: every sample's
+    first_frequency and first_frequency_x/_y/_z [Hz] equal one stiffkit.modal call
+    (first_frequency, lowest_along(axis)) with the payload as a point mass; the stiffness
+    variables are unchanged by the option; the request hash changes with it."""
+    pytest.importorskip("xarray", reason="install stiffkit[maps]")
+    pytest.importorskip("h5netcdf", reason="install stiffkit[maps]")
+    from stiffkit.maps import stiffness_map
+
+    Q = np.random.default_rng(7).uniform(-2.5, 2.5, (12, 6))
+    plain = stiffness_map(ur5, Q, payload=2.0, progress=False)
+    ds = stiffness_map(ur5, Q, payload=2.0, progress=False, frequencies=True)
+    on_disk = stiffness_map(ur5, Q, payload=2.0, progress=False, frequencies=True,
+                            out=tmp_path / "f.nc")
+    assert ds.first_frequency.attrs["units"] == "Hz" and "frequency_model" in ds.attrs
+    assert ds.attrs["map_sha256"] != plain.attrs["map_sha256"]
+    np.testing.assert_array_equal(ds.compliance.values, plain.compliance.values)
+    for i, q in enumerate(Q):
+        r = stiffkit.modal(ur5, q, payload=2.0)
+        assert ds.first_frequency.values[i] == pytest.approx(r.first_frequency, rel=1e-10)
+        for a in "xyz":
+            assert ds[f"first_frequency_{a}"].values[i] == pytest.approx(r.lowest_along(a),
+                                                                       rel=1e-10)
+    np.testing.assert_array_equal(on_disk.first_frequency.values, ds.first_frequency.values)
+    on_disk.close()
+
+
+def test_task_map_frequencies_against_modal(capsys, tmp_path):
+    """task_map(frequencies=True) on the FANUC: each reachable cell's first_frequency [Hz] and
+    first_frequency_z equal stiffkit.modal at the cell's IK solution (vjm with its beams, a
+    payload); unreachable cells are NaN. `stiffkit task-map --frequencies` writes the same
+    variable; a first_frequency objective chooses the free angle per cell."""
+    pytest.importorskip("xarray", reason="install stiffkit[maps]")
+    pytest.importorskip("h5netcdf", reason="install stiffkit[maps]")
+    from stiffkit.maps import load_map
+    from stiffkit.task import TaskGrid, task_map
+
+    fanuc = stiffkit.load_robot("fanuc_r2000ic")
+    q0 = np.radians([0, 20, -10, 0, -60, 0])
+    T0 = pose_of(fanuc, q0)
+    grid = TaskGrid.plane(T0[:3, 3], [1, 0, 0], [0, 1, 0], (-0.8, 1.2, 4), (-1.5, 1.5, 3))
+    ds = task_map(fanuc, grid, reference=q0, method="vjm", payload=20.0, frequencies=True)
+    reach = ds.reachable.values > 0.5
+    assert 0 < reach.sum() < grid.n
+    assert np.all(np.isnan(ds.first_frequency.values[~reach]))
+    for i in np.flatnonzero(reach):
+        r = stiffkit.modal(fanuc, ds.q.values[i], method="vjm", payload=20.0)
+        assert ds.first_frequency.values[i] == pytest.approx(r.first_frequency, rel=1e-10)
+        assert ds.first_frequency_z.values[i] == pytest.approx(r.lowest_along("z"), rel=1e-10)
+    best = task_map(fanuc, grid, reference=q0, free_axis="z", objective="first_frequency",
+                    free_step=np.radians(45.0))
+    for i in np.flatnonzero(best.reachable.values > 0.5):
+        r = stiffkit.modal(fanuc, best.q.values[i])
+        assert best.objective.values[i] == pytest.approx(r.first_frequency, rel=1e-10)
+    out = tmp_path / "plane.nc"
+    code = main(["task-map", "fanuc_r2000ic", "--at-q-deg", "0,20,-10,0,-60,0",
+                 "--u-range=-0.8,1.2,4", "--v-range=-1.5,1.5,3", "--frequencies", "--out",
+                 str(out), "--json"])
+    assert code == 0 and json.loads(capsys.readouterr().out)["reachable"] == int(reach.sum())
+    cli = load_map(out)
+    plain = task_map(fanuc, grid, reference=q0, frequencies=True)
+    np.testing.assert_allclose(cli.first_frequency.values, plain.first_frequency.values,
+                               rtol=1e-12)
+    cli.close()
+
+
+def test_map_cli_frequencies(capsys, tmp_path):
+    """`stiffkit map --frequencies`: the file holds first_frequency [Hz] equal to the Python
+    map of the same samples."""
+    pytest.importorskip("xarray", reason="install stiffkit[maps]")
+    pytest.importorskip("h5netcdf", reason="install stiffkit[maps]")
+    from stiffkit.maps import SobolSampler, load_map, stiffness_map
+
+    out = tmp_path / "m.nc"
+    assert main(["map", "ur5", "--samples", "16", "--seed", "3", "--frequencies", "--out",
+                 str(out), "--no-progress"]) == 0
+    capsys.readouterr()
+    ds = load_map(out)
+    ref = stiffness_map(stiffkit.load_robot("ur5"), SobolSampler(16, seed=3), progress=False,
+                        frequencies=True)
+    np.testing.assert_array_equal(ds.first_frequency.values, ref.first_frequency.values)
+    assert ds.first_frequency.attrs["units"] == "Hz"
+    ds.close()

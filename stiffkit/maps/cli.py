@@ -97,6 +97,8 @@ def add_map_parsers(subparsers) -> None:
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
     s.add_argument("--uncertainty", action="store_true",
                    help="add k_min_std and deflection_std from the spec's [uncertainty]")
+    s.add_argument("--frequencies", action="store_true",
+                   help="add the first natural frequency [Hz] and the lowest along x, y, z")
     s.set_defaults(func=map_command)
 
     p = subparsers.add_parser("map-plot", help="figures of a stiffness map (PNG)")
@@ -132,6 +134,7 @@ def map_command(args) -> int:
                 payload=args.payload, workers=args.workers, scheduler=args.scheduler,
                 chunk_size=args.chunk_size, progress=not args.no_progress, out=args.out,
                 resume=not args.no_resume, uncertainty=args.uncertainty,
+                frequencies=args.frequencies,
             )
     except KeyboardInterrupt as exc:
         return _interrupted(args.out, exc)

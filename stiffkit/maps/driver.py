@@ -150,6 +150,11 @@ def _attributes(robot, recipe, sampler, kernel, wrench, payload) -> dict:
     }
     if kernel.uncertainty:
         request["uncertainty"] = True
+    if kernel.frequencies:
+        request["frequencies"] = True
+        attrs["frequency_model"] = ("rigid links on the joint springs" if kernel.method ==
+                                    "joints" else "joint springs and link beams (vjm)") + \
+            ", URDF inertias, reflected armature, payload at the frame origin"
     text = json.dumps(request, sort_keys=True)
     attrs["map_sha256"] = hashlib.sha256(text.encode()).hexdigest()
     return attrs_for_netcdf(attrs)
@@ -182,6 +187,7 @@ def stiffness_map(
     out=None,
     resume: bool = True,
     uncertainty: bool = False,
+    frequencies: bool = False,
 ):
     r"""Compliance, stiffness indices and deflection of ``frame`` over many configurations.
 
@@ -233,6 +239,12 @@ def stiffness_map(
         Add ``k_min_std`` [N/m] and, with a wrench or payload, ``deflection_std`` [m, rad]: the
         standard deviations from the spec's ``[uncertainty]`` (the identified covariance;
         :mod:`stiffkit.uncertainty.maps`).
+    frequencies : bool
+        Add the first natural frequency indices [Hz] ``first_frequency`` and
+        ``first_frequency_x/_y/_z`` (the lowest along each world axis) of
+        :mod:`stiffkit.modal.batch`: the joint springs of ``method`` (``joints`` batched,
+        ``vjm`` one :func:`stiffkit.modal` per sample), URDF inertias, the spec's reflected
+        armature, ``payload`` as a point mass at the frame's origin.
 
     Returns
     -------
@@ -280,11 +292,12 @@ def stiffness_map(
         from ..uncertainty.parameters import ComplianceParameters
 
         ComplianceParameters.of(robot)  # SpecMissing before any work
-    kernel = MapKernel(method, frame, _total_wrench(wrench, payload), bool(uncertainty))
+    kernel = MapKernel(method, frame, _total_wrench(wrench, payload), bool(uncertainty),
+                       frequencies=bool(frequencies), payload=float(payload or 0.0))
     recipe = RobotRecipe.from_robot(robot)
     attrs = _attributes(robot, recipe, sampler, kernel, wrench, payload)
     schema = variable_schema(robot, deflection=kernel.wrench is not None,
-                             uncertainty=kernel.uncertainty)
+                             uncertainty=kernel.uncertainty, frequencies=kernel.frequencies)
     schema.update(sampler.extra_variables(robot))
 
     job = dict(robot=robot, sampler=sampler, kernel=kernel, recipe=recipe, attrs=attrs,

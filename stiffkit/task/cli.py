@@ -208,6 +208,8 @@ def add_task_parsers(sub) -> None:
     s.add_argument("--workers", type=int, default=1)
     s.add_argument("--out", required=True, metavar="FILE", help="output map (.nc or .zarr)")
     s.add_argument("--no-resume", action="store_true")
+    s.add_argument("--frequencies", action="store_true",
+                   help="add the first natural frequency [Hz] and the lowest along x, y, z")
     s.set_defaults(func=_task_map, objective=None)
 
 
@@ -327,7 +329,8 @@ def _task_map(args) -> int:
                   wrench=None if args.wrench is None else _floats(args.wrench, "--wrench"),
                   payload=args.payload, branch=args.branch,
                   margin=math.radians(args.margin_deg), min_sigma=args.min_sigma,
-                  out=args.out, resume=not args.no_resume, workers=args.workers, **kw)
+                  out=args.out, resume=not args.no_resume, workers=args.workers,
+                  frequencies=args.frequencies, **kw)
     info = {"out": args.out, "cells": int(ds.sizes["sample"]),
             "reachable": int(ds.attrs["reachable_cells"]), "branch_rule": ds.attrs["branch_rule"],
             "method": ds.attrs["method"], "frame": ds.attrs["frame"]}

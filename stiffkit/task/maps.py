@@ -345,7 +345,8 @@ def task_map(robot, grid: TaskGrid, *, rotation=None, reference=None, frame: str
              method: str = "joints", wrench=None, payload: float | None = None,
              branch: str | None = None, margin: float = 0.0, min_sigma: float = 0.0,
              starts: int = 32, seed: int = 0, out=None, resume: bool = True,
-             workers: int = 1, chunk_size: int | None = None, progress: bool = False):
+             workers: int = 1, chunk_size: int | None = None, progress: bool = False,
+             frequencies: bool = False):
     """Stiffness indices over a grid of tool positions (module docstring).
 
     Parameters
@@ -360,8 +361,9 @@ def task_map(robot, grid: TaskGrid, *, rotation=None, reference=None, frame: str
     free_axis, objective : optional
         Optimise the free angle about this frame axis per cell by this objective
         (:mod:`stiffkit.task.objectives`), on a grid of ``free_step`` [rad].
-    method, wrench, payload, workers, chunk_size, progress, out, resume
-        As :func:`stiffkit.maps.stiffness_map` (``wrench`` also feeds a deflection objective).
+    method, wrench, payload, workers, chunk_size, progress, out, resume, frequencies
+        As :func:`stiffkit.maps.stiffness_map` (``wrench`` also feeds a deflection objective;
+        ``frequencies``: the first natural frequency indices [Hz] per cell).
     branch : str, optional
         Label of the branch to map (e.g. ``"front, elbow up, wrist +"``), instead of the one
         nearest ``reference``.
@@ -442,4 +444,4 @@ def task_map(robot, grid: TaskGrid, *, rotation=None, reference=None, frame: str
     sampler = TaskSampler(robot, q, extra, schema, attrs, description)
     return stiffness_map(robot, sampler, frame=chain.frame, method=method, wrench=wrench,
                          payload=payload, workers=workers, chunk_size=chunk_size,
-                         progress=progress, out=out, resume=resume)
+                         progress=progress, out=out, resume=resume, frequencies=frequencies)
