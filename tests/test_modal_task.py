@@ -195,3 +195,20 @@ def test_map_cli_frequencies(capsys, tmp_path):
     np.testing.assert_array_equal(ds.first_frequency.values, ref.first_frequency.values)
     assert ds.first_frequency.attrs["units"] == "Hz"
     ds.close()
+
+
+@pytest.mark.parametrize("method, rf", [("joints", "LOCAL_WORLD_ALIGNED"),
+                                        ("vjm", "LOCAL"), ("msa", "LOCAL_WORLD_ALIGNED")])
+def test_explorer_readout_first_frequency(ur5, method, rf):
+    """The explorer's readout (stiffkit.viz.readout, no browser) prints f1 [Hz] of
+    stiffkit.modal at the result's q, method, frame and axes, and the lowest frequency along
+    the k_min direction (the top eigenvector of C_tt by numpy eigh), to its 4 digits."""
+    from stiffkit.viz.readout import readout
+
+    q = np.array([0.3, -1.2, 1.4, -1.8, -1.3, 0.4])
+    res = stiffkit.cartesian_stiffness(ur5, q, method=method, reference_frame=rf)
+    text = readout(ur5, res).markdown()
+    r = stiffkit.modal(ur5, q, method=method, reference_frame=rf)
+    _, vec = np.linalg.eigh(res.compliance[:3, :3])
+    assert f"f1 = {r.first_frequency:.4g} Hz ({method}" in text
+    assert f"k_min direction {r.lowest_along(vec[:, -1]):.4g} Hz" in text

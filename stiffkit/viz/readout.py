@@ -8,7 +8,9 @@
 - the rank of ``C``;
 - the joint nearest one of its URDF limits (smallest margin as a fraction of its range);
 - the compliance budget's top contributors (:mod:`stiffkit.budget`; methods joints and vjm);
-- one line per registered extra (:func:`register_readout`: e.g. natural frequencies).
+- the first natural frequency [Hz] and the lowest along the k_min direction
+  (:mod:`stiffkit.modal.readout`);
+- one line per registered extra (:func:`register_readout`).
 
 :meth:`Readout.markdown` prints them; every number is printed with :data:`DIGITS`
 significant digits, so a test can compare the page with a direct call to that precision.
@@ -176,3 +178,11 @@ def readout(robot, result, deflection=None, *, top: int = 3) -> Readout:
     return Readout(robot.name, result.method, result.frame, result.reference_frame,
                    int(result.rank), k_min, direction, tr, rot, _nearest_limit(robot, result.q),
                    budget, note, tuple(extras))
+
+
+@register_readout
+def natural_frequencies(robot, result, deflection) -> list[str]:
+    """The first natural frequency [Hz] (:func:`stiffkit.modal.readout.frequency_readout`)."""
+    from ..modal.readout import frequency_readout
+
+    return frequency_readout(robot, result, deflection)
