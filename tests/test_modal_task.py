@@ -212,3 +212,82 @@ def test_explorer_readout_first_frequency(ur5, method, rf):
     _, vec = np.linalg.eigh(res.compliance[:3, :3])
     assert f"f1 = {r.first_frequency:.4g} Hz ({method}" in text
     assert f"k_min direction {r.lowest_along(vec[:, -1]):.4g} Hz" in text
+
+
+def _uncertain_ur5(ur5):
+    """The UR5 (bundled spec, beams included) with correlated joint-compliance stds of 3-6 %
+    and a 5 % upper-arm link multiplier."""
+    from stiffkit.uncertainty import SpecUncertainty
+
+    names = (*ur5.joint_names, "link upper_arm_link")
+    c = np.append(1.0 / ur5.joint_stiffness, 1.0)
+    s = c * np.array([0.03, 0.04, 0.05, 0.06, 0.04, 0.03, 0.05])
+    corr = np.eye(7)
+    corr[1, 2] = corr[2, 1] = 0.5
+    return SpecUncertainty(names, corr * np.outer(s, s)), c
+
+
+def test_frequency_std_joints_analytic_against_differences_and_monte_carlo(ur5):
+    """joints: the analytic sensitivity ∂f_r/∂c_i = -φ_ir²/(4π ω_r c_i²) equals central
+    differences of stiffkit.modal on robots with c_i ± 1e-5 c_i (1e-6 relative, or 1e-6 of the
+    largest entry: round-off of the differences); the link
+    multiplier's is zero; the delta-method std of the well separated f1, f5, f6 agrees with Monte
+    Carlo of 4000 draws
+    of the parameters through scipy.linalg.eigh(diag(1/c), crba(q)) (3 % of the std: the
+    first-order error at these stds plus the Monte Carlo error of about 1.1 %)."""
+    import pinocchio as pin
+    import scipy.linalg
+
+    from stiffkit.uncertainty import ComplianceParameters, frequency_uncertainty
+
+    unc, c = _uncertain_ur5(ur5)
+    q = np.array([0.3, -1.2, 1.4, -1.8, -1.3, 0.4])
+    res = frequency_uncertainty(ur5, q, modes=6, uncertainty=unc)
+    params = ComplianceParameters.of(ur5, unc)
+    for p in range(6):
+        up, down = c.copy(), c.copy()
+        h = 1e-5 * c[p]
+        up[p] += h
+        down[p] -= h
+        fd = (stiffkit.modal(params.robot_with(up), q).frequencies
+              - stiffkit.modal(params.robot_with(down), q).frequencies) / (2 * h)
+        np.testing.assert_allclose(res.sensitivity[:, p], fd, rtol=1e-6,
+                                   atol=1e-6 * np.abs(fd).max())
+    assert np.all(res.sensitivity[:, 6] == 0.0)
+    np.testing.assert_allclose(res.value, stiffkit.modal(ur5, q).frequencies, rtol=1e-14)
+    M = pin.crba(ur5.model, ur5.model.createData(), q)
+    M = np.triu(M) + np.triu(M, 1).T
+    draws = np.random.default_rng(11).multivariate_normal(c, unc.covariance, 4000)[:, :6]
+    f = np.array([np.sqrt(scipy.linalg.eigh(np.diag(1 / d), M, eigvals_only=True))
+                  / (2 * np.pi) for d in draws])
+    apart = [0, 4, 5]  # f2 = 38.7 and f3 = 39.9 Hz veer: first order does not hold there
+    np.testing.assert_allclose(res.std[apart], f.std(axis=0, ddof=1)[apart], rtol=0.03)
+
+
+def test_frequency_std_vjm_by_differences(ur5):
+    """vjm (beams take part: the link multiplier matters): the delta-method sensitivity of f1
+    equals central differences of stiffkit.modal(method="vjm") with steps of 1e-5 of each
+    parameter (1e-5 relative, or 1e-6 of the largest), and std = sqrt(S Σ Sᵀ); Monte Carlo
+    (300 draws) agrees to its own error (15 %)."""
+    from stiffkit.uncertainty import ComplianceParameters, frequency_uncertainty
+
+    unc, c = _uncertain_ur5(ur5)
+    q = np.array([0.3, -1.2, 1.4, -1.8, -1.3, 0.4])
+    res = frequency_uncertainty(ur5, q, method="vjm", uncertainty=unc)
+    params = ComplianceParameters.of(ur5, unc)
+    fd = np.empty(7)
+    for p in range(7):
+        up, down = c.copy(), c.copy()
+        up[p] += 1e-5 * c[p]
+        down[p] -= 1e-5 * c[p]
+        fd[p] = (stiffkit.modal(params.robot_with(up), q, method="vjm").first_frequency
+                 - stiffkit.modal(params.robot_with(down), q, method="vjm").first_frequency
+                 ) / (2e-5 * c[p])
+    np.testing.assert_allclose(res.sensitivity[0], fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
+    assert fd[6] < 0  # a softer upper arm lowers f1
+    assert res.std[0] == pytest.approx(np.sqrt(fd @ unc.covariance @ fd), rel=1e-5)
+    mc = frequency_uncertainty(ur5, q, method="vjm", uncertainty=unc,
+                               propagation="monte carlo", samples=300, seed=2)
+    assert mc.std[0] == pytest.approx(res.std[0], rel=0.15)
+    with pytest.raises(InputError, match="modes"):
+        frequency_uncertainty(ur5, q, modes=0, uncertainty=unc)

@@ -11,10 +11,12 @@
 - :mod:`.maps`: the standard deviation of the deflection and of ``k_min`` per map sample;
 - :mod:`.task`: a confidence-bound posture objective (``ConfidenceBound``; the names
   ``compliance_ucb``, ``deflection_ucb``, ``k_min_lcb``) and the band along a path
-  (``path_band``).
+  (``path_band``);
+- :mod:`.modal`: the natural frequencies' standard deviation (``frequency_uncertainty``).
 """
 
 from .intervals import check_level, interval, quantile
+from .modal import frequency_uncertainty
 from .parameters import ComplianceParameters, identified_robot
 from .propagation import Propagation, delta_covariance, propagate, propagate_function
 from .results import UncertainDeflection, UncertainStiffness, UncertaintyOptions
@@ -34,4 +36,5 @@ __all__ = [
     "check_level",
     "quantile",
     "interval",
+    "frequency_uncertainty",
 ]
