@@ -1,12 +1,13 @@
 """Vibration results where other features use them: the first natural frequency as a posture
-objective, as a task-map index and as an explorer readout.
+objective, as a joint-space and task-space map index, as an explorer readout, and its standard
+deviation from the identified compliances.
 
-Independent references, named per test: a brute-force scan of the free angle in 0.1° steps over
-every branch of the UR5 near the best 1° points (the closed-form IK of Hawkins 2013,
-tests/_ur5_ik.py) with one
-``stiffkit.modal`` call per configuration; single ``stiffkit.modal`` calls at map cells and at
-the explorer's pose.
-"""
+Independent references, named per test: a brute-force scan of the free angle over every branch
+of the UR5 near the best 1° points (the closed-form IK of Hawkins 2013, tests/_ur5_ik.py) with
+one ``stiffkit.modal`` call per configuration; single ``stiffkit.modal`` calls at map samples,
+map cells and the explorer's pose; central differences of ``stiffkit.modal`` on robots with
+stepped compliances; Monte Carlo of the frequencies through ``scipy.linalg.eigh(diag(1/c),
+crba(q))``."""
 
 from __future__ import annotations
 
