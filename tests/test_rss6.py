@@ -282,3 +282,53 @@ def test_table_v_is_a_welded_frame():
         d = C @ np.concatenate([row["force"], np.zeros(3)])
         np.testing.assert_allclose(d, row["MSA"], rtol=0, atol=5e-7)
         np.testing.assert_allclose(row["FEA"], d, rtol=0.016)
+
+
+def _worst_table_v_miss(p=rss6.RSS6(), **kwargs) -> float:
+    """Largest |computed - Table V MSA| over all rows and components [m, rad]."""
+    st, centre = rss6.structure(p, **kwargs)
+    C = msa.Analysis(st).node_compliance(centre)
+    return max(np.abs(C @ np.concatenate([row["force"], np.zeros(3)]) - row["MSA"]).max()
+               for row in rss6.TABLE_V.values())
+
+
+@pytest.mark.parametrize(
+    "params, kwargs",
+    [(rss6.RSS6(base_offset=L - 1e-4), dict(s_joints="weld", platform="rods")),
+     (rss6.RSS6(base_offset=L + 1e-4), dict(s_joints="weld", platform="rods")),
+     (rss6.RSS6(base_offset=0.15), dict(s_joints="weld", platform="rods")),
+     (rss6.RSS6(), dict(s_joints="weld", platform="rigid")),
+     (rss6.RSS6(), dict(s_joints="spherical", platform="rods")),
+     (rss6.RSS6(), dict(s_joints="spherical", platform="rigid"))],
+    ids=["c=L-0.1mm", "c=L+0.1mm", "c=0.15m", "rigid platform", "free S, rods", "free S, rigid"],
+)
+def test_only_the_chosen_frame_matches_table_v(params, kwargs):
+    """The three choices made by comparing with Table V (c = L, welded S joints, rod platform)
+    are each necessary: changing any one of them misses some component of Gonçalves et al.
+    (2016) Table V by more than two printed units (1e-6), while the chosen frame is within half
+    a unit (test_table_v_is_a_welded_frame)."""
+    assert _worst_table_v_miss(params, **kwargs) > 2e-6
+
+
+def test_table_vi_transcription():
+    """Gonçalves et al. (2016) Table VI as transcribed: its error column is |measured - MSA| /
+    MSA to the printed rounding in 11 of 12 rows (node 5 under P2 prints 1.7 % where the
+    columns give 1.59 %), every error is below the 9 % the paper states, and its MSA column is
+    linear in the load (P1 : P2 : P3) except node 3 under P3 (3.438 mm printed, 3.096 mm —
+    node 5's value — from linearity)."""
+    loads = np.array(rss6.TABLE_VI_LOADS)
+    off = []
+    for node, row in rss6.TABLE_VI.items():
+        msa_mm, meas = np.array(row["MSA"]), np.array(row["measured"])
+        error = 100 * np.abs(meas - msa_mm) / msa_mm
+        assert error.max() < 9.0
+        for k, printed in enumerate(row["error_percent"]):
+            decimals = len(str(printed).split(".")[1]) if "." in str(printed) else 0
+            if abs(error[k] - printed) > 0.5 * 10.0**-decimals + 1e-12:
+                off.append((node, k))
+        linear = msa_mm[0] * loads / loads[0]
+        if node != 3:
+            np.testing.assert_allclose(msa_mm, linear, atol=1.5e-3)
+    assert off == [(5, 1)]
+    np.testing.assert_allclose(rss6.TABLE_VI[3]["MSA"][2], 3.438)
+    assert abs(rss6.TABLE_VI[3]["MSA"][0] * loads[2] / loads[0] - 3.096) < 1e-3

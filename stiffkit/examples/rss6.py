@@ -27,14 +27,25 @@ Geometry stiffkit assumes (not in the paper; every choice is a parameter of :cla
    platform centre. In general ``H = (h, h, h)`` with ``h`` from the loop closure
    ``|p − a| = L_forearm`` (:func:`platform_height`), so other ``c`` can be studied.
 
-How this reading was reached, and the evidence for it: an arbitrary ``c = 0.15`` m was tried
-first; a sweep of ``c`` (notebooks/validation_rss6) then showed a *welded* frame coming close
-to Table V near ``c = L``, the value (4) gives. At ``c = L`` the paper's own 19-node,
-18-element frame — S nodes shared (welded), platform made of the same rods (:func:`structure`
-with ``s_joints="weld", platform="rods"``) — reproduces Table V's MSA column to every printed
-digit (tests/test_rss6.py). No continuous parameter was fitted: ``c = L`` follows from (4).
+What was chosen by comparing with Table V, and what was not. Taken from the paper without
+looking at Table V: the lengths, spacings, rod section and moduli, the load point, and the
+reading (1)–(3) of its layout in words. Chosen by comparing with Table V — three discrete
+choices, each consistent with the paper's text but decided by the comparison:
+
+- the base offset ``c`` (the paper gives none): ``c = 0.15`` m was tried first; a sweep of
+  ``c`` (notebooks/validation_rss6) showed a welded frame approaching Table V near ``c = L``,
+  which is also the value the home-pose assumption (4) gives;
+- *welded* S joints: arm, forearm and platform rod share one node at each S point, as the
+  paper's 19-node, 18-element MSA model (§3.2.3) implies, although its eq. 57 states the S
+  joints free (``k_a = 0``);
+- a platform of the same 5 mm rods (:func:`structure` with ``platform="rods"``), not a rigid one.
+
+No continuous parameter was adjusted to make digits agree. With the three choices the frame
+(:func:`structure` with ``s_joints="weld", platform="rods"``) reproduces every printed digit of
+Table V's MSA column, and none of the alternatives does: ``c`` 0.1 mm away from ``L``, a rigid
+platform or free S joints each miss by several printed units (tests/test_rss6.py checks both).
 So Table V describes that welded frame, not free S joints; the bundled model keeps the free S
-joints of eq. 57 and is 3.4 times softer along the load (see the notebook).
+joints of eq. 57 and is 3.38 times softer along the load (see the notebook).
 
 The layout is invariant under ``R₃``, the rotation by 120° about the diagonal ``(1, 1, 1)``
 (:func:`symmetry_rotation`, the cyclic permutation x → y → z), which maps leg ``i`` onto leg
@@ -105,6 +116,8 @@ from ..errors import InputError
 __all__ = [
     "RSS6",
     "TABLE_V",
+    "TABLE_VI",
+    "TABLE_VI_LOADS",
     "Geometry",
     "geometry",
     "platform_height",
@@ -139,6 +152,27 @@ TABLE_V: dict[str, dict] = {
         "MSA": (0.001103, 0.001103, 0.001103, -0.002826, -0.002826, -0.002826),
         "FEA": (0.001105, 0.001105, 0.001105, -0.002796, -0.002796, -0.002796),
     },
+}
+
+
+#: Gonçalves et al. (2016) §3.2.3: the three weights hung at the platform centre (node 4) of
+#: the prototype for Table VI [kg] (P1, P2, P3), with g = 9.81 m/s².
+TABLE_VI_LOADS = (0.9935, 1.2435, 1.4915)
+
+#: Gonçalves et al. (2016) Table VI, as transcribed in the seed: dial-indicator displacements of
+#: the platform points 3, 5, 11 and 17 in ``z_b`` (the column header says δy) under P1, P2, P3
+#: [mm]: the paper's MSA value, the measured mean, its standard deviation, and the printed
+#: error [%]. Fig. 8(b)'s node numbering and the test bed's load direction are not in the
+#: transcript.
+TABLE_VI: dict[int, dict[str, tuple]] = {
+    17: {"MSA": (2.136, 2.673, 3.206), "measured": (1.995, 2.696, 3.201),
+         "std": (0.047, 0.047, 0.049), "error_percent": (6.6, 0.9, 0.16)},
+    11: {"MSA": (2.250, 2.817, 3.378), "measured": (2.058, 2.736, 3.460),
+         "std": (0.030, 0.028, 0.004), "error_percent": (8.5, 2.9, 2.4)},
+    5: {"MSA": (2.062, 2.581, 3.096), "measured": (1.897, 2.540, 3.260),
+        "std": (0.015, 0.010, 0.012), "error_percent": (8.0, 1.7, 5.3)},
+    3: {"MSA": (2.062, 2.581, 3.438), "measured": (2.013, 2.731, 3.663),
+        "std": (0.004, 0.009, 0.030), "error_percent": (2.4, 5.8, 6.5)},
 }
 
 
