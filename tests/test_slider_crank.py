@@ -356,9 +356,14 @@ def test_paper_printed_anova_statistics():
     at θ = 0:10:180° (19 runs: "COR TOTAL ... 18" degrees of freedom), each fitted by a sextic in
     the crank angle coded to [-1, 1]. Recomputed here from stiffkit's reactions (least squares
     in numpy), the statistics read exactly as printed, e.g. R1 COR TOTAL "9.39E+1" = 9.039E+10,
-    R3 R-squared ".9996", C.V.% "9.43". (R4's PRESS is printed "5.2E+7"; ours is 5.019E+7, i.e.
-    "5.02E+7" at the three digits the paper seems to use there, so it is left out; Dy's A^6 sum
-    of squares lies on a rounding boundary and is compared as a number.)"""
+    R3 R-squared ".9996", C.V.% "9.43". PRESS reads the same way: with the paper's inputs (lb,
+    g = 386.4 in/s²) R1's is 2.903E+8, printed "2.93E+8" once its 0 is dropped, and R2's and
+    R3's 1.037E+8 and 2.901E+8 read "1.37E+8" and "2.91E+8"; the bundled SI defaults (2.495 kg,
+    2.858 kg, standard gram-force) give 2.908E+8 for R1, which would read "2.98E+8", so the
+    paper's figure is the one of its own inputs (notebooks/slider_crank_ga prints both).
+    (R4's PRESS is printed "5.2E+7"; ours is 5.019E+7, i.e. "5.02E+7" at the three digits the
+    paper seems to use there, so it is left out; Dy's A^6 sum of squares lies on a rounding
+    boundary and is compared as a number.)"""
     theta = np.arange(0.0, 181.0, 10.0)
     ours = _paper_units(theta)
     x = (theta - 90.0) / 90.0
@@ -405,6 +410,9 @@ def test_paper_printed_anova_statistics():
         for stat, (fmt, text) in table.items():
             got = _as_printed(computed[stat], fmt)
             assert got.startswith(text), (response, stat, got, text)
+    # the SI defaults' R1 PRESS (forces in standard gram-force) does not read as printed
+    si = slider_crank_reactions(np.deg2rad(theta))
+    assert _as_printed(stats(si.By / 0.00980665)["PRESS"], e4) == "2.98E+8"
     # Dy's A^6 term is printed "2.68E", 2.608E+8 with its zero restored; ours, 2.6075E+8, sits on
     # the rounding boundary of the 4th digit (it rounds to 2.607), so compare it as a number.
     np.testing.assert_allclose(stats(ours["Dy"])["A^6"], 2.608e8, rtol=2e-4)
