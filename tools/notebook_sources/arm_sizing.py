@@ -34,6 +34,11 @@ from stiffkit.design import DesignConfig, optimize_design
 
 cfg = DesignConfig.from_toml(config_text, source="examples/arm_sizing.toml")
 ws = cfg.system.workspace
+model = stiffkit.load_robot("planar_2r").model          # link lengths from the URDF's joint origins
+link_lengths = [float(np.linalg.norm(model.jointPlacements[2].translation)),
+                float(np.linalg.norm(model.frames[model.getFrameId("tip")].placement.translation))]
+print("link lengths [m]:", link_lengths, "; variables [mm]:",
+      {v.name: (v.low * 1e3, v.high * 1e3) for v in cfg.variables})
 print(f"{len(ws)} configurations [deg]:", np.degrees(ws.configurations).round(0).tolist())
 print("rated load w [N, N·m]:", ws.wrench.tolist())
 """),
@@ -88,16 +93,17 @@ print(f"{'':8}" + "".join(f"{n + ' [mm]':>11}" for n in names) + f"{'mass [kg]':
 for label, z in (("GA", x_ga), ("SLSQP", sol.x)):
     print(f"{label:<8}" + "".join(f"{v:>11.3f}" for v in z)
           + f"{mass(z):>12.5f}{tip_deflections(z).max() * 1e3:>12.5f}")
-print(f"GA mass is {(mass(x_ga) / sol.fun - 1) * 100:+.3f} % from SLSQP's; SLSQP: {sol.message}, "
-      f"{sol.nit} iterations, {sol.nfev} mass evaluations; GA: {ga.result.n_evals} evaluations")
+print(f"GA mass is {(mass(x_ga) / sol.fun - 1) * 100:+.2f} % from SLSQP's; SLSQP: {sol.message}, "
+      f"{sol.nit} iterations (about {round(sol.nit, -1)}), {sol.nfev} mass evaluations (about "
+      f"{round(sol.nfev, -2)}); GA: {ga.result.n_evals} evaluations")
 """),
 ("md", r"""
-**GA against SLSQP.** Both reach the same design, the deflection constraint active. With this
-population and generation count the GA's mass stayed within 0.65 % of SLSQP's over seeds 0–9
-(`tests/test_design_config.py` checks 1 % at seed 0); the example's population of 30 for 40
-generations landed within 4.4 % at its seed 1. SLSQP needs about 20 iterations (about a hundred model
-evaluations, gradients by finite differences) against the GA's 5000 — because this problem is
-smooth; the GA takes catalogue sizes and non-smooth maxima as they come.
+**GA against SLSQP.** Both reach the same design, the deflection constraint active; with this
+population and generation count the GA's mass is 0.12 % above SLSQP's at seed 0
+(`tests/test_design_config.py` checks 1 % at seed 0; a smaller population, such as the
+example's, lands farther away). SLSQP needs about 20 iterations (about 100 mass evaluations,
+gradients by finite differences) against the GA's 5000 — because this problem is smooth; the
+GA takes catalogue sizes and non-smooth maxima as they come.
 
 Why the bounds are active: a tube's mass grows like $D\,t$ but its bending stiffness like
 $D^3 t$, so for a given stiffness the largest diameter is the lightest, and the walls go as thin
@@ -124,6 +130,7 @@ joint space:
 from stiffkit.design.quantities import WorkspaceSample
 
 grid = np.linspace(-3.14159, 3.14159, 73)
+print(f"grid step {np.degrees(grid[1] - grid[0]):.1f} deg, {len(grid)**2} configurations")
 dense = WorkspaceSample(ws.robot, np.array([[a, b] for a in grid for b in grid]), ws.wrench)
 
 def dense_max(x):
@@ -140,7 +147,8 @@ sol_random = scipy_minimize(
     options={"ftol": 1e-12, "maxiter": 200})
 for label, z in (("random sample only", sol_random.x), ("with the outstretched poses", sol.x)):
     dmax, where = dense_max(design(z))
-    print(f"{label:<28} mass {mass(z):.4f} kg, dense-grid max deflection {dmax * 1e3:.3f} mm at q = {where.round(0)} deg")
+    print(f"{label:<28} mass {mass(z):.4f} kg, dense-grid max deflection {dmax * 1e3:.3f} mm at q = {where.round(0)} deg"
+          f" ({round((dmax / 1e-3 - 1) * 100):+d} % against the 1 mm limit)")
 """),
 ("md", r"""
 Sized on the random sample alone, the arm is 16 % too soft at the outstretched horizontal pose,
@@ -173,6 +181,10 @@ for k, i in enumerate(np.linspace(0, len(m_front) - 1, 5).round().astype(int)):
     print(f"{d_front[i]*1e3:>11.3f}{m_front[i]:>12.4f}{check.fun:>12.4f}{(m_front[i] / check.fun - 1) * 100:>7.1f}%")
 ax.plot([ga.values[0]["mass"]], [ga.values[0]["deflection_max"]], "r*", markersize=12, label="GA, limit 1 mm")
 ax.legend(); ax.grid(True)
+k1, k2 = 2.0e4, 2.0e4                                   # N·m/rad, the config's joint springs
+F, (L1, L2) = -ws.wrench[1], link_lengths
+print(f"NSGA-II: {front.result.n_evals} evaluations; joint springs alone at the outstretched pose: "
+      f"F (L1 + L2)² / k1 + F L2² / k2 = {(F * (L1 + L2)**2 / k1 + F * L2**2 / k2) * 1e3:.2f} mm")
 """),
 ("md", r"""
 The front falls steeply and then flattens towards the joints' share: with rigid links the joint
