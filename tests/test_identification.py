@@ -6,8 +6,11 @@ Independent references used below:
   from the DH table of ``urdf/fanuc_r2000ic.README.md`` (not Pinocchio);
 - synthetic deflections from stiffkit's forward model ``stiffkit.deflection`` (``C w`` with
   ``C = J K⁻¹ Jᵀ``, or the vjm sum), a code path that the fit does not use;
-- the README's published numbers (0.371 mm mean error, 1.587 mm mean measured deflection,
-  "joint 2 and joint 6 differ most");
+- the published joint stiffness and the 43 published measurements (the source repository
+  publishes no prediction error: the 0.371 mm mean error and 1.587 mm mean measured deflection
+  of ``urdf/fanuc_r2000ic.README.md`` are this project's own reproduction with the published
+  stiffness, re-derived here through the DH Jacobian; "joint 2 and joint 6 differ most" is
+  likewise this project's reading of its own fit);
 - ``numpy.linalg.lstsq`` / ``numpy.linalg.cond`` on observation matrices built here from the
   DH Jacobian;
 - the binomial distribution for the coverage of 95 % intervals.
@@ -145,9 +148,11 @@ def test_fanuc_data_within_limits(fanuc, fanuc_data):
 
 
 def test_fanuc_published_prediction_error(fanuc, fanuc_data):
-    """README: with the published values, joints only and rigid links, the predicted
-    translational deflections miss the measured ones by 0.371 mm on average; mean measured
-    deflection 1.587 mm.
+    """This project's own reproduction (urdf/fanuc_r2000ic.README.md), not a published figure:
+    with the published stiffness, joints only and rigid links, the predicted translational
+    deflections miss the measured ones by 0.371 mm on average; mean measured deflection 1.587 mm.
+    What makes it independent is the second path below: the same prediction from the
+    modified-DH Jacobian written out in numpy, which does not use Pinocchio.
 
     The definition that reproduces 0.371 mm is the mean over the 43 samples of the Euclidean
     norm of (predicted − measured) translation: 0.37134 mm (the RMS of that norm is 0.4229 mm,
@@ -169,7 +174,7 @@ def test_fanuc_fit_of_real_data(fanuc, fanuc_data):
     """A plain fit of the 43 real samples: rank 6, condition 3.49, residual RMS 0.372 mm.
 
     The values equal numpy's lstsq on the DH observation matrix. Against the published values
-    (README: "joint 2 and joint 6 differ most"): J2 comes out 2.72e6 (published 4.13e6, −34 %)
+    (the data README's reading: "joint 2 and joint 6 differ most"): J2 comes out 2.72e6 (published 4.13e6, −34 %)
     and J6 2.06e5 (published 7.96e4, +159 %); both published values lie outside (J2 just) the
     95 % intervals of this fit. Plausible: J6 is the least excited joint (the loads are pure
     forces through a 0.4 m tool offset, relative standard error 48 %), and J2 and J3 are
@@ -177,7 +182,8 @@ def test_fanuc_fit_of_real_data(fanuc, fanuc_data):
     through a parallelogram (model q3 = −(θ2 + θ3)), so a diagonal compliance of the motors is
     not diagonal in the model coordinates, and link bending, absent from this model, loads the
     long-lever joints J2 and J3 most. The fit also predicts the data better than the published
-    values (mean error 0.309 mm vs 0.371 mm), as least squares must.
+    values (mean error 0.309 mm vs the 0.371 mm of this project's reproduction), as least
+    squares must.
     """
     Q, F, D = fanuc_data
     res = identify_joint_stiffness(fanuc, FANUC_CSV)
@@ -191,7 +197,7 @@ def test_fanuc_fit_of_real_data(fanuc, fanuc_data):
                                rtol=1e-9)
     np.testing.assert_allclose(res.mean_error, np.linalg.norm(r, axis=1).mean(), rtol=1e-9)
     rel = np.abs(res.stiffness / PUBLISHED - 1)
-    assert set(np.argsort(rel)[-2:]) == {1, 5}  # J2 and J6 differ most (README)
+    assert set(np.argsort(rel)[-2:]) == {1, 5}  # J2 and J6 differ most (data README)
     assert res.mean_error < 0.371e-3
 
 

@@ -25,20 +25,28 @@ meas = read_measurements(path, robot)
 published = robot.joint_stiffness
 print(robot)
 print(len(meas), "samples; joints", ", ".join(meas.joint_names))
+forces = np.linalg.norm(meas.wrench[:, :3], axis=1)
+tool = robot.model.frames[robot.frame_id("tool")].placement.translation
+print(f"applied forces {forces.min():.0f} to {forces.max():.0f} N; tool offset from the flange "
+      f"{np.linalg.norm(tool):.1f} m")
 """),
 ("md", r"""
 ## How well do the published values predict the data?
 
-The README's claim: joints only and rigid links, the predicted translational deflections miss
-the measured ones by 0.371 mm on average, mean measured deflection 1.587 mm. "On average" is the
+The source publishes the joint stiffness and the measurements, not a prediction error. This
+project's own reproduction (stated in `urdf/fanuc_r2000ic.README.md`): with the published
+stiffness, joints only and rigid links, the predicted translational deflections miss the
+measured ones by 0.371 mm on average, mean measured deflection 1.587 mm. "On average" is the
 mean over samples of the Euclidean norm of (predicted − measured):
 """),
 ("code", r"""
 pred = np.array([stiffkit.deflection(robot, q, w).translation
                  for q, w in zip(meas.q, meas.wrench)])
 err = np.linalg.norm(pred - meas.displacement, axis=1)
-print(f"mean error {err.mean() * 1e3:.4f} mm (RMS {np.sqrt(np.mean(err**2)) * 1e3:.4f} mm), "
-      f"mean measured deflection {np.linalg.norm(meas.displacement, axis=1).mean() * 1e3:.4f} mm")
+measured = np.linalg.norm(meas.displacement, axis=1).mean()
+print(f"mean error {err.mean() * 1e3:.4f} mm = {err.mean() * 1e3:.3f} mm (RMS "
+      f"{np.sqrt(np.mean(err**2)) * 1e3:.4f} mm), mean measured deflection "
+      f"{measured * 1e3:.4f} mm = {measured * 1e3:.3f} mm")
 """),
 ("md", r"""
 ## Fit the six joint compliances
@@ -47,6 +55,9 @@ A plain fit, and a robust one (samples whose residual exceeds $\chi^2_3(0.999)\,
 with $\hat\sigma = 1.4826\,\mathrm{median}|r|$ are dropped, and the fit repeated).
 """),
 ("code", r"""
+from stiffkit.identification.fit import _MAD_TO_SIGMA, ROBUST_QUANTILE
+
+print(f"robust fit: quantile {ROBUST_QUANTILE}, sigma = {_MAD_TO_SIGMA} median|r|")
 plain = identify_joint_stiffness(robot, meas)
 robust = identify_joint_stiffness(robot, meas, robust=True)
 print(plain.table(), "\n")
@@ -56,22 +67,22 @@ print(f"{'joint':<6}{'published':>12}{'plain fit':>12}{'ratio':>8}{'robust fit':
 for j, name in enumerate(robot.joint_names):
     print(f"{name:<6}{published[j]:>12.4g}{plain.stiffness[j]:>12.4g}"
           f"{plain.stiffness[j] / published[j]:>8.2f}{robust.stiffness[j]:>12.4g}"
-          f"{robust.stiffness[j] / published[j]:>8.2f}")
+          f"{robust.stiffness[j] / published[j]:>8.2f}   plain fit {(plain.stiffness[j] / published[j] - 1) * 100:+.0f} %")
 """),
 ("md", r"""
 **Reading the numbers.** The fit does not give back the published values; J2 and J6 differ most
-(J2 about −34 %, J6 about +160 % in the plain fit), and the published J2 and J6 lie outside
+(J2 −34 %, J6 +159 % in the plain fit), and the published J2 and J6 lie outside
 this fit's 95 % intervals. Both are plausible consequences of the data and the model rather
 than of one of the two fits being wrong:
 
 * **J6** is the least excited joint: pure forces through a 0.4 m tool offset twist the flange
-  little, so its compliance has a relative standard error of about 50 % and its interval
+  little, so its compliance has a relative standard error of 48 % and its interval
   reaches to very stiff values.
 * **J2 and J3** are parallel horizontal axes; their estimates correlate strongly (below). The
   R-2000iC drives J3 through a parallelogram (model angle $q_3 = -(\theta_2 + \theta_3)$), so a
   diagonal compliance of the motors is *not* diagonal in the model coordinates, and link
   bending, absent from a joints-only model, loads the long-lever joints J2 and J3 most.
-* The residual (≈ 0.3 mm on 1.6 mm) is well above typical laser-tracker repeatability (tens of
+* The residual (0.3 mm mean error on 1.6 mm) is well above typical laser-tracker repeatability (tens of
   µm): much of it is model error, so the intervals, which assume independent noise, are
   optimistic.
 """),
@@ -80,7 +91,10 @@ C = plain.compliance_covariance
 s = np.sqrt(np.diag(C))
 print("correlation of the compliance estimates:")
 print(np.array2string(C / np.outer(s, s), precision=2, suppress_small=True))
-print("relative standard error of c:", np.round(plain.compliance_std_error / plain.compliance, 3))
+print("relative standard error of c:", np.round(plain.compliance_std_error / plain.compliance, 3),
+      f"(J6: {plain.compliance_std_error[5] / plain.compliance[5]:.0%})")
+print(f"plain fit: mean error {plain.mean_error * 1e3:.1f} mm on a mean measured deflection of "
+      f"{measured * 1e3:.1f} mm")
 """),
 ("md", r"""
 ## Designing the next experiment
