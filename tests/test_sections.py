@@ -96,12 +96,22 @@ def test_cantilever_closed_forms():
 
 def test_two_bearing_tilt():
     """A couple M/d on bearings k1, k2: tilt = (M/d)(1/k1 + 1/k2)/d. Check by superposing the
-    two bearing deflections numerically for M = 10 N·m."""
+    two bearing deflections numerically for M = 10 N·m. The printed variant is Rao (2014)
+    §II's bearing equation as the seed transcript prints it (line breaks as spaces):
+    "ф12 𝐵 = 16𝑀12 𝑑2 ∗ 1 𝑘1 + 1 𝑘2", i.e. 16 M12/d² (1/k1 + 1/k2); its factor is read off
+    that text here, not taken from the code."""
+    import re
+
     k1, k2, d, M = 2e8, 5e8, 0.12, 10.0
     F = M / d
     tilt = (F / k1 + F / k2) / d
     np.testing.assert_allclose(M / two_bearing_tilt_stiffness(k1, k2, d), tilt, rtol=1e-14)
-    np.testing.assert_allclose(rao_printed_tilt_compliance(k1, k2, d) * M, 16 * tilt, rtol=1e-14)
+    printed = "ф12 𝐵 = 16𝑀12 𝑑2 ∗ 1 𝑘1 + 1 𝑘2"
+    factor = int(re.search(r"= (\d+)𝑀12", printed).group(1))
+    transcription = factor * M / d**2 * (1 / k1 + 1 / k2)
+    np.testing.assert_allclose(rao_printed_tilt_compliance(k1, k2, d) * M, transcription,
+                               rtol=1e-14)
+    np.testing.assert_allclose(transcription / tilt, 16.0, rtol=1e-14)  # the misprint's size
     with pytest.raises(InputError, match=r"d must be a finite positive number \[m\], got -1"):
         two_bearing_tilt_stiffness(k1, k2, -1.0)
 

@@ -19,6 +19,8 @@ from stiffkit.examples import rao_arm
 arm = rao_arm.RaoArm()
 print(f"a = {arm.a} m, h = {arm.h} m, P = {arm.P:.1f} N, Q = {arm.Q:.1f} N, "
       f"p = {arm.p:.1f} N/m, q = {arm.q:.1f} N/m, k1 = {arm.k1:.0e}, k2 = {arm.k2:.0e} N/m, d = {arm.d} m")
+print("tubes (outer diameter / wall) [mm]:", {k: tuple(round(v * 1e3, 1) for v in getattr(arm, k))
+                                             for k in ("pylon", "link2", "link3")})
 ex, pr, sk = rao_arm.exact(arm), rao_arm.printed(arm), rao_arm.stiffkit_values()
 print(f"stiffkit: shoulder φ12 = {sk['phi12']*1e3:.4f} mrad, elbow θ2 = {sk['theta2']*1e3:.4f} mrad, "
       f"tip Y = {sk['Y']*1e3:.4f} mm")
@@ -50,7 +52,8 @@ rows = [
 ]
 print(f"{'term':<32}{'printed':>12}{'exact':>12}{'printed/exact':>15}")
 for name, p_, e_ in rows:
-    print(f"{name:<32}{p_:>12.5f}{e_:>12.5f}{p_ / e_:>15.3f}")
+    print(f"{name:<32}{p_:>12.5f}{e_:>12.5f}{p_ / e_:>15.3f}{(p_ / e_ - 1) * 100:>+9.0f} %")
+print(f"Y with the printed shoulder rotation: {pr['Y_with_shoulder'] / ex['Y']:.1f} times the exact value")
 """),
 ("md", r"""
 For this arm the printed bearing term alone makes the shoulder 16 times too soft, so $Y$ with
