@@ -425,13 +425,12 @@ def test_cli_optimize_examples(capsys, tmp_path):
 
 
 def test_cli_hooked_into_stiffkit_main(capsys):
-    """`stiffkit optimize` through the main command line, once stiffkit/cli.py hooks it in;
-    a config error is one line and exit code 2."""
+    """`stiffkit optimize` through the main command line (stiffkit/cli.py hooks it in); a
+    config error is one line and exit code 2."""
     from stiffkit.cli import _parser, main
 
     sub = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
-    if "optimize" not in sub.choices:
-        pytest.skip("stiffkit/cli.py does not hook `optimize` in yet")
+    assert "optimize" in sub.choices, "stiffkit/cli.py must register `stiffkit optimize`"
     assert main(["optimize", "no_such_design.toml"]) == 2
     assert "stiffkit: error: design config not found" in capsys.readouterr().err
 

@@ -482,13 +482,13 @@ def test_cli_unknown_index_lists_valid_ones(tmp_path, capsys):
 
 
 def test_cli_is_wired_into_stiffkit(capsys):
-    """``stiffkit map --help`` through stiffkit's own command line (once it is wired in)."""
+    """``stiffkit map --help`` through stiffkit's own command line: argparse exits 0 after
+    --help (an unknown command would exit 2, a failure here)."""
     from stiffkit import cli
 
-    with pytest.raises(SystemExit) as exc:  # argparse exits after --help (0) or on error (2)
+    with pytest.raises(SystemExit) as exc:
         cli.main(["map", "--help"])
-    if exc.value.code != 0:
-        pytest.skip("`stiffkit map` is not wired into stiffkit/cli.py yet")
+    assert exc.value.code == 0, "`stiffkit map` is not registered in stiffkit/cli.py"
     assert "--samples" in capsys.readouterr().out
 
 

@@ -6,7 +6,9 @@ checks, through the page's ``viewer`` object, that the robot, the compliance ell
 deflected ghost, the wrench arrows and the map point cloud are in the three.js scene with their
 geometry, visible, at the placements the overlays computed; and that each is drawn: a
 screenshot with only that item shown differs from one of the empty scene inside the item's
-projected screen box. Skipped, saying so, only where Chromium is not installed.
+projected screen box. Skipped, saying so, only where Chromium (or meshcat, websocket-client,
+pillow) is not installed — except under ``STIFFKIT_REQUIRE_BROWSER=1``, which ``.ci/run`` sets:
+there a missing browser fails the run instead of hiding every browser test behind a skip.
 
 The server tests (loopback only, no process left behind when the owner is killed, no hang on a
 dead server) need no browser.
@@ -33,7 +35,25 @@ Q = np.array([0.0, -1.2, 1.5, -1.9, -1.57, 0.0])
 WRENCH = np.array([0.0, 0.0, -100.0, 0.0, 0.0, 0.0])  # N at tool0, world axes
 N_MAP = 150
 
-pytest.importorskip("meshcat", reason="meshcat is missing: pip install stiffkit[viz]")
+#: set by .ci/run: in CI a browser test that cannot run is a failure, not a skip
+REQUIRE_BROWSER = os.environ.get("STIFFKIT_REQUIRE_BROWSER") == "1"
+
+
+def _unavailable(why: str):
+    """Skip with ``why`` — or fail, where the browser tests are required (CI)."""
+    if REQUIRE_BROWSER:
+        pytest.fail(f"STIFFKIT_REQUIRE_BROWSER=1 but {why}", pytrace=False)
+    pytest.skip(why, allow_module_level=True)
+
+
+def _require(module: str, why: str):
+    try:
+        return __import__(module)
+    except ImportError:
+        _unavailable(why)
+
+
+_require("meshcat", "meshcat is missing: pip install stiffkit[viz]")
 
 
 def _running(pid: int) -> bool:
@@ -58,10 +78,9 @@ def _wait_gone(pid: int, timeout: float = 5.0) -> bool:
 @pytest.fixture(scope="module")
 def chromium():
     if shutil.which("chromium") is None:
-        pytest.skip("Debian chromium not installed: run .ci/setup-browser.sh")
-    pytest.importorskip("websocket", reason="websocket-client is missing: pip install "
-                                            "stiffkit[test]")
-    pytest.importorskip("PIL", reason="pillow is missing: pip install stiffkit[viz]")
+        _unavailable("Debian chromium not installed: run .ci/setup-browser.sh")
+    _require("websocket", "websocket-client is missing: pip install stiffkit[test]")
+    _require("PIL", "pillow is missing: pip install stiffkit[viz]")
     return shutil.which("chromium")
 
 
