@@ -110,7 +110,8 @@ def test_readme_lists_the_bundled_models():
     """The README's "Bundled models" sentence names exactly stiffkit.bundled_models(), and the
     FANUC's "43 measured deflections" are the bundled CSV's rows."""
     text = _section("Quick start")
-    sentence = " ".join(text[text.index("Bundled models") :].split("example-robot-data's")[0].split())
+    sentence = text[text.index("Bundled models") :].split("example-robot-data's")[0]
+    sentence = " ".join(sentence.split())
     named = set(re.findall(r"`(\w+)`", sentence))
     assert named == set(stiffkit.bundled_models())
     rows = (ROOT / "urdf" / "fanuc_r2000ic.measurements.csv").read_text().strip().splitlines()
