@@ -11,8 +11,12 @@ Measures, on example-robot-data's UR5 with its bundled spec:
 3. two Dask workers against one on 1,000,000 samples streamed to disk, default chunking
    (target: >= 1.7x).
 
-``--quick`` divides the sizes by 10. Timings are the best of ``--repeat`` runs (the machine may
-be shared). Prints one table; ``--json`` prints the numbers as JSON.
+Every measurement is the best of ``--repeat`` runs; the whole set runs ``--rounds`` times and
+every figure is printed as the range over the rounds (min–max; each ratio taken within one
+round), since the machine may be shared. ``--quick`` divides the sizes by 10 and stores
+nothing; a full run writes its report to ``benchmarks/results/map_throughput.txt`` (``--out``),
+which the README quotes (``tests/test_benchmarks.py`` checks every README figure is in it).
+``--json`` prints the numbers of every round as JSON instead.
 """
 
 from __future__ import annotations
@@ -35,6 +39,9 @@ from stiffkit.maps import SobolSampler, stiffness_map
 from stiffkit.maps.compute import _SUB_BLOCK, _gather, _Gathered, _plan, bare_jacobian_loop
 from stiffkit.maps.parallel import local_cluster
 from stiffkit.methods.joints import joint_compliances
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _report import RESULTS, Report, rss_mib, span  # noqa: E402
 
 
 def _best(fn, repeat: int) -> float:
@@ -98,16 +105,13 @@ def throughput(n: int, repeat: int) -> dict:
 
 def _child(n: int, path: str, workers: int) -> None:
     """One streamed map in this (fresh) process; prints seconds and peak RSS as JSON."""
-    import resource
-
     robot = stiffkit.load_robot("ur5")
     t = time.perf_counter()
     ds = stiffness_map(robot, SobolSampler(n, seed=2), method="joints", progress=False,
                        out=path, resume=False, workers=workers)
     seconds = time.perf_counter() - t
     ds.close()
-    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # kB on Linux
-    print(json.dumps({"n": n, "seconds": seconds, "peak_rss_mib": rss}))
+    print(json.dumps({"n": n, "seconds": seconds, "peak_rss_mib": rss_mib()}))
 
 
 def streamed(n_small: int, n_large: int, suffix: str) -> dict:
@@ -167,9 +171,12 @@ def dask_speedup(n: int, suffix: str, repeat: int) -> dict:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="sizes / 10")
-    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--quick", action="store_true", help="sizes / 10, report not stored")
+    p.add_argument("--repeat", type=int, default=2, help="runs per measurement (best counts)")
+    p.add_argument("--rounds", type=int, default=3, help="repetitions of the whole set")
     p.add_argument("--suffix", default=".zarr", choices=(".nc", ".zarr"))
+    p.add_argument("--out", type=Path, help="report file (default for a full run: "
+                   "benchmarks/results/map_throughput.txt)")
     p.add_argument("--json", action="store_true")
     p.add_argument("--child", nargs=2, metavar=("N", "PATH"), help=argparse.SUPPRESS)
     args = p.parse_args(argv)
@@ -177,37 +184,59 @@ def main(argv=None) -> int:
         _child(int(args.child[0]), args.child[1], 1)
         return 0
     scale = 10 if args.quick else 1
-    results = {
-        "cpu_count": os.cpu_count(),
-        "throughput": throughput(100_000 // scale, args.repeat),
-        "streamed": streamed(100_000 // scale, 1_000_000 // scale, args.suffix),
-        "dask": dask_speedup(1_000_000 // scale, args.suffix, args.repeat),
-    }
-    if args.json:
-        print(json.dumps(results, indent=1))
+    report = None
+    if not args.json:
+        out = args.out or (None if args.quick else RESULTS / "map_throughput.txt")
+        report = Report(Path(__file__), sys.argv[1:] if argv is None else list(argv), out,
+                        packages=("numpy", "pin", "xarray", "zarr", "dask", "distributed"))
+    rounds = []
+    for _ in range(args.rounds):
+        rounds.append({
+            "throughput": throughput(100_000 // scale, args.repeat),
+            "streamed": streamed(100_000 // scale, 1_000_000 // scale, args.suffix),
+            "dask": dask_speedup(1_000_000 // scale, args.suffix, args.repeat),
+        })
+    if report is None:
+        print(json.dumps({"cpu_count": os.cpu_count(), "rounds": rounds}, indent=1))
         return 0
-    t, s, d = results["throughput"], results["streamed"], results["dask"]
-    print(f"UR5, {t['n']} samples, one process (best of {args.repeat}):")
-    print(f"  bare computeFrameJacobian loop  {t['bare_us']:7.2f} us/sample  (the reference)")
-    print(f"  bare computeJointJacobians loop {t['bare_joint_jacobians_us']:7.2f} us/sample  "
-          "(the map's per-sample call)")
-    print(f"  joints map                      {t['joints_us']:7.2f} us/sample  "
-          f"ratio {t['joints_ratio']:.2f}x (target >= 0.5x)")
-    print(f"  vjm map                         {t['vjm_us']:7.2f} us/sample  "
-          f"ratio {t['vjm_ratio']:.2f}x (target >= 0.25x)")
-    print(f"  joints breakdown: Jacobian loop + frame Jacobians {t['gather_us']:.2f}, C "
-          f"{t['compliance_us']:.2f}, scalar_indices {t['indices_us']:.2f} us/sample; ratio "
-          f"without the indices {t['joints_no_indices_ratio']:.2f}x")
-    small, large = sorted(s)
-    print(f"streamed joints maps to {args.suffix}, one core, each in a fresh process:")
-    for n in (small, large):
-        r = s[n]
-        print(f"  {n:>9} samples  {r['seconds']:6.2f} s  peak RSS {r['peak_rss_mib']:6.0f} MiB  "
-              f"file {r['file_mib']:6.0f} MiB")
-    print(f"Dask LocalCluster, {d['n']} samples streamed (best of {args.repeat}): 1 worker "
-          f"{d['workers1_s']:.2f} s, 2 workers "
-          f"{d['workers2_s']:.2f} s, speedup {d['speedup']:.2f}x (target >= 1.7x)")
+    _print_report(report, rounds, args)
+    report.save()
     return 0
+
+
+def _print_report(report, rounds, args) -> None:
+    def over(section, key, fmt="{:.2f}", unit=""):
+        return span([r[section][key] for r in rounds], fmt, unit)
+
+    t = rounds[0]["throughput"]
+    report(f"UR5, {t['n']} samples, one process; ranges over {len(rounds)} rounds, each the "
+           f"best of {args.repeat} runs:")
+    report(f"  bare computeFrameJacobian loop  {over('throughput', 'bare_us', unit='us'):>16}"
+           "/sample  (the reference)")
+    report(f"  bare computeJointJacobians loop "
+           f"{over('throughput', 'bare_joint_jacobians_us', unit='us'):>16}/sample  "
+           "(the map's per-sample call)")
+    report(f"  joints map                      {over('throughput', 'joints_us', unit='us'):>16}"
+           f"/sample  ratio {over('throughput', 'joints_ratio', unit='x')} (target 0.5x)")
+    report(f"  vjm map                         {over('throughput', 'vjm_us', unit='us'):>16}"
+           f"/sample  ratio {over('throughput', 'vjm_ratio', unit='x')} (target 0.25x)")
+    report(f"  joints breakdown: Jacobian loop + frame Jacobians "
+           f"{over('throughput', 'gather_us', unit='us')}, C "
+           f"{over('throughput', 'compliance_us', unit='us')}, scalar_indices "
+           f"{over('throughput', 'indices_us', unit='us')} per sample; ratio without the "
+           f"indices {over('throughput', 'joints_no_indices_ratio', unit='x')}")
+    sizes = sorted(rounds[0]["streamed"])
+    report(f"streamed joints maps to {args.suffix}, one core, each in a fresh process "
+           "(target for the larger: under 10 s):")
+    for n in sizes:
+        runs = [r["streamed"][n] for r in rounds]
+        report(f"  {n:>9} samples  {span([x['seconds'] for x in runs], '{:.2f}', 's'):>13}  "
+               f"peak RSS {span([x['peak_rss_mib'] for x in runs], '{:.0f}', 'MiB'):>11}  "
+               f"file {span([x['file_mib'] for x in runs], '{:.0f}', 'MiB'):>9}")
+    report(f"Dask LocalCluster, {rounds[0]['dask']['n']} samples streamed: 1 worker "
+           f"{over('dask', 'workers1_s', unit='s')}, 2 workers "
+           f"{over('dask', 'workers2_s', unit='s')}, speedup {over('dask', 'speedup', unit='x')}"
+           " (target 1.7x)")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,95 @@
+"""The README's benchmark figures are the benchmarks' own printed output.
+
+Each benchmark (``benchmarks/msa_scaling.py``, ``benchmarks/map_throughput.py``) stores the
+report it prints in ``benchmarks/results/<name>.txt``, headed by the command, the machine, the
+load and the sha256 of the code that wrote it. Here: every number in the README's Benchmarks
+section is in the stored report of the bullet that quotes it (``tests/prose_numbers.py``:
+same value at the README's rounding), each report is a full run written by the current
+version of its benchmark, and the section names the command and the machine. Rerunning a
+benchmark rewrites its report; the README is then refreshed from it.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+from pathlib import Path
+
+import prose_numbers
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+BENCHMARKS = ROOT / "benchmarks"
+
+
+def _section() -> str:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    start = text.index("## Benchmarks\n")
+    end = text.find("\n## ", start + 1)
+    return text[start : end if end > 0 else None]
+
+
+def _bullets() -> dict[str, str]:
+    """{benchmark name: README bullet text}; the section's lead paragraph under ''."""
+    parts = re.split(r"\n- (?=`python benchmarks/)", _section())
+    out = {"": parts[0]}
+    for part in parts[1:]:
+        name = re.match(r"`python benchmarks/(\w+)\.py", part).group(1)
+        out[name] = part
+    return out
+
+
+def _report(name: str) -> str:
+    path = BENCHMARKS / "results" / f"{name}.txt"
+    assert path.is_file(), f"no stored report {path.relative_to(ROOT)}: run the benchmark"
+    return path.read_text(encoding="utf-8")
+
+
+def _digest(name: str) -> str:
+    spec = importlib.util.spec_from_file_location("_report", BENCHMARKS / "_report.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.script_digest(BENCHMARKS / f"{name}.py")
+
+
+NAMES = [n for n in _bullets() if n]
+
+
+def test_readme_quotes_both_benchmarks():
+    assert set(NAMES) == {"msa_scaling", "map_throughput"}
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_stored_report_is_a_full_run_of_the_current_benchmark(name):
+    """The report was written by this version of the benchmark (sha256 of the script and
+    benchmarks/_report.py), by a full run (not --quick), and says where it ran."""
+    report = _report(name)
+    header = dict(re.findall(r"^# ([\w ()1-]+): (.*)$", report, re.M))
+    assert header["script sha256"] == _digest(name), (
+        f"benchmarks/results/{name}.txt was written by another version of benchmarks/{name}.py:"
+        f" rerun `python benchmarks/{name}.py` and refresh the README from its report")
+    assert header["command"].startswith(f"python benchmarks/{name}.py")
+    assert "--quick" not in header["command"]
+    assert "CPUs" in header["machine"] and "load average (1 min) at the end" in header
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_readme_figures_are_in_the_stored_report(name):
+    """Every number of the README's bullet on ``name`` (times, ratios, memory, sizes, targets)
+    is printed in its stored report, at the README's rounding."""
+    missing = prose_numbers.missing(_bullets()[name], _report(name))
+    assert not missing, (f"README figures not in benchmarks/results/{name}.txt: {missing} "
+                         "(quote the report, or rerun the benchmark)")
+
+
+def test_readme_section_names_command_and_machine():
+    """The lead paragraph's numbers (the machine) come from the reports; each bullet names its
+    command, and the section says the figures are ranges over runs of a stated command."""
+    lead = _bullets()[""]
+    reports = "\n".join(_report(n) for n in NAMES)
+    assert not prose_numbers.missing(lead, reports)
+    assert "range" in lead
+    for name in NAMES:
+        header = dict(re.findall(r"^# ([\w ()1-]+): (.*)$", _report(name), re.M))
+        command = header["command"]
+        assert f"`{command}`" in _bullets()[name], f"the README bullet must quote `{command}`"
