@@ -8,7 +8,8 @@ matched by "3.38" or "3.380" (not by "3.381" or "3.4"), "1,000,000" by "1000000"
 "+16.0 %", "3×10⁻⁷" by "3e-07", "10^5" by "100000". Signs are ignored.
 
 Skipped in prose: inline code spans (identifiers, commands), section, equation, table and
-figure references ("§3.2", "eq. 57", "Fig. 8", "Table 5"), years in citations ("et al.
+figure references ("§3.2", "eq. 57", "Fig. 8", "Table 5", an equation number in
+parentheses "(36)", "(34, 38–39)"), LaTeX subscripts ("$J_{l,11}$"), years in citations ("et al.
 (2016)", "(2013, ..."), markdown link targets, names ("link 3", "node 4", "leg 1", "joint 2",
 "pair 2"), and digits that belong to a word or a symbol
 ("2R", "R-2000iC", "x50", "ur5", "$k_1$", "$a^3$"). A trailing "x" ("58x", a ratio) does not
@@ -41,6 +42,8 @@ _SKIP = [
     re.compile(r"\((?:19|20)\d{2}(?=[,;)])"),
     re.compile(r"\]\([^)]*\)"),  # markdown link targets
     re.compile(r"\b(?:[Ll]ink|[Nn]ode|[Ll]eg|[Jj]oint|[Pp]air) \d+\b"),  # names: "link 3"
+    re.compile(r"\(\d+(?:\s*[,–-]\s*\d+)*\)"),  # equation references: "(36)", "(34, 38–39)"
+    re.compile(r"_\{[^}]*\}"),  # LaTeX subscripts are indices: "$J_{l,11}$"
 ]
 
 

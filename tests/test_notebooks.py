@@ -61,8 +61,8 @@ def test_notebook_executes(path):
 #: notebooks whose prose numbers are known not to be printed yet, with who fixes them: strict
 #: xfail, so the entry must go as soon as the notebook complies (the test then XPASSes and fails)
 NOT_YET_ASSERTED = {
-    "validation_goncalves": "issue 21 item 9: its source belongs to another change (1.46685, "
-                            "2.20016, 2.2 %, 0.65 %, 94 % are not printed)",
+    "validation_goncalves": "its source belongs to another change (issue 21 item 9): the "
+                            "'19-node' of its prose is not printed",
 }
 
 
