@@ -60,10 +60,7 @@ def test_notebook_executes(path):
 
 #: notebooks whose prose numbers are known not to be printed yet, with who fixes them: strict
 #: xfail, so the entry must go as soon as the notebook complies (the test then XPASSes and fails)
-NOT_YET_ASSERTED = {
-    "validation_goncalves": "its source belongs to another change (issue 21 item 9): the "
-                            "'19-node' of its prose is not printed",
-}
+NOT_YET_ASSERTED: dict[str, str] = {}
 
 
 def _prose_marks(path):

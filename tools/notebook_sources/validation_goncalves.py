@@ -326,10 +326,13 @@ for case, row in rss6.TABLE_V.items():
     np.testing.assert_allclose(d6, row["MSA"], rtol=0, atol=5e-7)
     T5[case] = (d6, C6[10] @ np.r_[row["force"], np.zeros(3)], row)
 fea_rel = max(np.abs(np.array(r["FEA"]) / np.array(r["MSA"]) - 1).max() for r in rss6.TABLE_V.values())
-s = {"fea": f"{100 * fea_rel:.1f}"}
-print("msa with 1 and with 10 elements per beam agree to 1e-9; the MSA column to 5e-7 m/rad;"
+points = len(np.unique(np.round(np.asarray(frame6.nodes), 12), axis=0))  # welded pairs: one
+s = {"fea": f"{100 * fea_rel:.1f}", "nodes": points, "elements": frame6.n_elements}
+print(f"the frame: {s['nodes']} node points ({frame6.n_nodes} nodes, welded pairs sharing a"
+      f" point), {s['elements']} elements; msa with 1 and with 10 elements"
+      " per beam agree to 1e-9; the MSA column to 5e-7 m/rad;"
       f" the paper's FEA column differs from its MSA column by up to {s['fea']} %")
-assert s == {"fea": "1.5"}
+assert s == {"fea": "1.5", "nodes": 19, "elements": 18}
 """),
 ("md", r"""
 Ten Euler–Bernoulli elements per beam change nothing under the platform's nodal loads, so the
