@@ -8,28 +8,34 @@ ratio says what drawing costs on top. With ``--browser`` a headless Chromium pag
 while timing (the messages then really go out), and the round trip from a CDP key press on the
 page's slider to the page showing the new numbers is timed as well.
 
-    python benchmarks/explorer_latency.py [--moves 60] [--browser]
+    python benchmarks/explorer_latency.py [--moves 60] [--rounds 3] [--browser]
 
-Target: under 50 ms per update. Timings on a shared machine are noisy: compare the ratios.
+Target: under 50 ms per update. Timings on a shared machine are noisy: compare the ratios. The
+moves run ``--rounds`` times (a fresh explorer each round) and every figure is printed as the
+range over the rounds (each ratio taken within one round). A run writes its report to
+``benchmarks/results/explorer_latency.txt`` (``--out``), headed by the command, the machine and
+its load, which the README quotes (``tests/test_benchmarks.py`` checks every README figure is in
+it).
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 import stiffkit
 from stiffkit.viz.explorer import Explorer
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _report import RESULTS, Report, span  # noqa: E402
+
 Q = np.array([0.0, -1.2, 1.5, -1.9, -1.57, 0.0])
 WRENCH = [0.0, 0.0, -100.0, 0.0, 0.0, 0.0]
-
-
-def _ms(xs) -> str:
-    return f"median {1e3 * statistics.median(xs):6.1f} ms, p90 {1e3 * np.quantile(xs, 0.9):6.1f} ms"
 
 
 def _browser_round_trip(ex, n: int) -> list[float]:
@@ -54,16 +60,13 @@ def _browser_round_trip(ex, n: int) -> list[float]:
     return out
 
 
-def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--moves", type=int, default=60)
-    p.add_argument("--browser", action="store_true", help="connect headless Chromium too")
-    args = p.parse_args()
-    robot = stiffkit.load_robot("ur5")
+def _round(robot, moves_n: int, browser: bool) -> dict:
+    """One explorer, ``moves_n`` slider moves: medians and p90s [s] of the update, its parts
+    and the bare deflection() call (and the page round trip with ``browser``)."""
     ex = Explorer(robot, q=Q, method="vjm", wrench=WRENCH, port=0)
     try:
         rng = np.random.default_rng(0)
-        moves = [(int(rng.integers(6)), float(rng.uniform(-5, 5))) for _ in range(args.moves)]
+        moves = [(int(rng.integers(6)), float(rng.uniform(-5, 5))) for _ in range(moves_n)]
         for j, dv in moves[:5]:  # warm up
             ex._sliders[j].value = ex._sliders[j].value + dv
         wall, parts = [], {"compute": [], "readout": [], "draw": []}
@@ -82,20 +85,51 @@ def main() -> None:
             t0 = time.perf_counter()
             stiffkit.deflection(robot, q, WRENCH, method="vjm")
             base.append(time.perf_counter() - t0)
-        print(f"explorer latency, ur5, vjm, {args.moves} slider moves (in-process, no page)")
-        print(f"  baseline deflection() call   {_ms(base)}")
-        print(f"  slider move -> scene updated {_ms(wall)}   "
-              f"ratio {statistics.median(wall) / statistics.median(base):.1f}x baseline")
-        for k, v in parts.items():
-            print(f"    {k:<8} {_ms(v)}")
-        ok = statistics.median(wall) < 0.050
-        print(f"  target < 50 ms per update: {'met' if ok else 'NOT met'} (median)")
-        if args.browser:
-            rt = _browser_round_trip(ex, min(args.moves, 20))
-            print(f"  with a headless Chromium page: key press -> new numbers on the page "
-                  f"{_ms(rt)} (software WebGL)")
+        out = {"base": base, "wall": wall, **parts,
+               "ratio": statistics.median(wall) / statistics.median(base)}
+        if browser:
+            out["page"] = _browser_round_trip(ex, min(moves_n, 20))
+        return out
     finally:
         ex.close()
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--moves", type=int, default=60)
+    p.add_argument("--rounds", type=int, default=3, help="explorers, one after the other")
+    p.add_argument("--browser", action="store_true", help="connect headless Chromium too")
+    p.add_argument("--out", type=Path, default=RESULTS / "explorer_latency.txt",
+                   help="report file")
+    args = p.parse_args(argv)
+    report = Report(Path(__file__), sys.argv[1:] if argv is None else list(argv), args.out,
+                    packages=("numpy", "pin", "viser"))
+    robot = stiffkit.load_robot("ur5")
+    rounds = [_round(robot, args.moves, args.browser) for _ in range(args.rounds)]
+
+    def ms(key, stat) -> str:
+        f = statistics.median if stat == "median" else (lambda xs: np.quantile(xs, 0.9))
+        return span([1e3 * f(r[key]) for r in rounds], "{:.1f}", "ms")
+
+    def both(key) -> str:
+        return f"median {ms(key, 'median')}, p90 {ms(key, 'p90')}"
+
+    report(f"explorer latency, ur5, vjm, 100 N, {args.moves} slider moves per round, "
+           f"{args.rounds} rounds (in-process, no page); ranges over the rounds")
+    report(f"  baseline deflection() call   {both('base')}")
+    report(f"  slider move -> scene updated {both('wall')}   ratio "
+           f"{span([r['ratio'] for r in rounds], '{:.0f}')}x baseline")
+    for k, label in (("compute", "overlays"), ("readout", "readout"),
+                     ("draw", "viser nodes moved")):
+        report(f"    {label:<18} {both(k)}")
+    worst = max(statistics.median(r["wall"]) for r in rounds)
+    best = min(statistics.median(r["wall"]) for r in rounds)
+    verdict = "met" if worst < 0.050 else "NOT met" if best >= 0.050 else "met in some rounds"
+    report(f"  target under 50 ms per update (median): {verdict}")
+    if args.browser:
+        report(f"  with a headless Chromium page: key press -> new numbers on the page "
+               f"{both('page')} (software WebGL)")
+    report.save()
 
 
 if __name__ == "__main__":

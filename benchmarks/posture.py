@@ -20,8 +20,12 @@ held to one thread):
    10 s.
 
 Both sides of 1. run in the same process, one after the other; the machine may be shared, so
-the ratio is the number to quote. ``--quick`` runs 10 SLSQP starts and small paths and maps (a
-smoke test, not the benchmark).
+the ratio is the number to quote. The whole set runs ``--rounds`` times (default 2) and every
+figure is printed as the range over the rounds (each ratio taken within one round). A full run
+writes its report to ``benchmarks/results/posture.txt`` (``--out``), headed by the command, the
+machine and its load, which the README quotes (``tests/test_benchmarks.py`` checks every README
+figure is in it). ``--quick`` runs 10 SLSQP starts and small paths and maps (a smoke test, not
+the benchmark; nothing stored).
 """
 
 from __future__ import annotations
@@ -29,7 +33,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -47,6 +53,9 @@ from stiffkit.task import (
     pose_of,
     task_map,
 )
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _report import RESULTS, Report, span  # noqa: E402
 
 TAUGHT = np.radians([10.0, 20.0, -10.0, 30.0, -40.0, 20.0])
 
@@ -164,34 +173,63 @@ def map_benchmark(n: int) -> dict:
             "reachable": int(ds.attrs["reachable_cells"])}
 
 
-def main() -> None:
+def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--json", action="store_true")
-    args = ap.parse_args()
+    ap.add_argument("--rounds", type=int, default=2, help="runs of the whole set")
+    ap.add_argument("--json", action="store_true", help="print every round as JSON instead")
+    ap.add_argument("--out", type=Path, help="report file (default for a full run: "
+                    "benchmarks/results/posture.txt)")
+    args = ap.parse_args(argv)
+    if not args.json:  # the header (machine, load at the start) before the runs
+        out = args.out or (None if args.quick else RESULTS / "posture.txt")
+        report = Report(Path(__file__), sys.argv[1:] if argv is None else list(argv), out,
+                        packages=("numpy", "scipy", "pin"))
+    rounds = []
     with threadpool_limits(1):
-        post = posture_benchmark(10 if args.quick else 100, 1 if args.quick else 3)
-        path = path_benchmark(100 if args.quick else 1000)
-        grid = map_benchmark(30 if args.quick else 100)
+        for _ in range(args.rounds):
+            rounds.append({"posture": posture_benchmark(10 if args.quick else 100,
+                                                        1 if args.quick else 3),
+                           "path": path_benchmark(100 if args.quick else 1000),
+                           "map": map_benchmark(30 if args.quick else 100)})
     if args.json:
-        print(json.dumps({"posture": post, "path": path, "map": grid}, indent=2))
+        print(json.dumps(rounds, indent=2))
         return
-    print(f"drilling pose, FANUC R-2000iC, objective compliance/effective mass along the drill "
-          f"axis [{post['unit']}]")
-    print(f"  stiffkit optimize_posture : {post['stiffkit_value']:.6g} ({post['stiffkit_branch']}"
-          f"), {post['stiffkit_s']:.3f} s, {post['stiffkit_evaluations']} objective evaluations")
-    print(f"  SLSQP x {post['baseline_starts']} starts     : {post['baseline_value']:.6g} "
-          f"({post['baseline_feasible_starts']} starts feasible), {post['baseline_s']:.1f} s, "
-          f"{post['baseline_evaluations']} objective evaluations")
-    print(f"  taught posture            : {post['taught_value']:.6g}")
-    print(f"  stiffkit - SLSQP: {post['value_ratio'] - 1:+.2g} relative (target <= 0, or equal "
-          f"to round-off); speed-up {post['speedup']:.0f}x (target >= 100x); stiffkit "
-          f"{post['stiffkit_s']:.3f} s (target < 1 s)")
-    print(f"path: {path['waypoints']} waypoints in {path['seconds']:.1f} s (target < 30 s), "
-          f"largest joint step {path['largest_step_deg']:.3g}° (bound 2°), "
-          f"{path['switches']} branch switch(es)")
-    print(f"plane map: {grid['cells']} cells in {grid['seconds']:.2f} s (target < 10 s), "
-          f"{grid['reachable']} reachable")
+    _print_report(report, rounds)
+    report.save()
+
+
+def _print_report(report, rounds) -> None:
+    post = [r["posture"] for r in rounds]
+    first = post[0]
+
+    def over(part, key, fmt="{:.3g}", unit=""):
+        return span([r[part][key] for r in rounds], fmt, unit)
+
+    report(f"{len(rounds)} rounds (ranges over them; BLAS on one thread)")
+    report(f"drilling pose, FANUC R-2000iC, objective compliance/effective mass along the drill "
+           f"axis [{first['unit']}]")
+    report(f"  stiffkit optimize_posture : {over('posture', 'stiffkit_value', '{:.6g}')} "
+           f"({' / '.join(sorted({p['stiffkit_branch'] for p in post}))}), "
+           f"{over('posture', 'stiffkit_s', '{:.2f}', 's')}, "
+           f"{over('posture', 'stiffkit_evaluations', '{:d}')} objective evaluations")
+    report(f"  SLSQP x {first['baseline_starts']} starts     : "
+           f"{over('posture', 'baseline_value', '{:.6g}')} "
+           f"({over('posture', 'baseline_feasible_starts', '{:d}')} of {first['baseline_starts']}"
+           f" starts end on the target), {over('posture', 'baseline_s', '{:.0f}', 's')}, "
+           f"{over('posture', 'baseline_evaluations', '{:d}')} objective evaluations")
+    report(f"  taught posture            : {over('posture', 'taught_value', '{:.6g}')}")
+    rel = [abs(p["value_ratio"] - 1) for p in post]
+    report(f"  |stiffkit - best SLSQP| / SLSQP: {span(rel, '{:.0e}')} (target: the same or "
+           f"lower); stiffkit {over('posture', 'speedup', '{:.0f}')}x faster (target 100x); "
+           f"stiffkit {over('posture', 'stiffkit_s', '{:.2f}', 's')} (target under 1 s)")
+    report(f"path: {rounds[0]['path']['waypoints']} waypoints in "
+           f"{over('path', 'seconds', '{:.1f}', 's')} (target under 30 s), largest joint step "
+           f"{over('path', 'largest_step_deg')}° (bound 2°), "
+           f"{over('path', 'switches', '{:d}')} branch switch(es)")
+    report(f"plane map: {rounds[0]['map']['cells']} cells in "
+           f"{over('map', 'seconds', '{:.1f}', 's')} (target under 10 s), "
+           f"{over('map', 'reachable', '{:d}')} reachable")
 
 
 if __name__ == "__main__":

@@ -299,5 +299,14 @@ def test_ci_fails_when_the_browser_tests_cannot_run():
     assert ".ci/setup-browser.sh" in lines  # alone on its line: no "|| ..." after it
     assert lines.index("export STIFFKIT_REQUIRE_BROWSER=1") < next(
         i for i, ln in enumerate(lines) if "pytest" in ln)
-    browser = (ROOT / "tests" / "test_viz_browser.py").read_text(encoding="utf-8")
-    assert 'os.environ.get("STIFFKIT_REQUIRE_BROWSER") == "1"' in browser
+    helper = (ROOT / "tests" / "browser_required.py").read_text(encoding="utf-8")
+    assert 'os.environ.get("STIFFKIT_REQUIRE_BROWSER") == "1"' in helper
+    # every test that drives Chromium goes through the helper, and skips only through it
+    drivers = [p for p in sorted((ROOT / "tests").glob("test_*.py"))
+               if "from stiffkit.viz.browser import" in p.read_text(encoding="utf-8")]
+    assert {p.name for p in drivers} >= {"test_viz_browser.py", "test_explorer_browser.py"}
+    for path in drivers:
+        text = path.read_text(encoding="utf-8")
+        assert "import browser_required" in text, path.name
+        assert "pytest.skip(" not in text and "importorskip(" not in text, (
+            f"{path.name} skips around tests/browser_required.py")

@@ -6,7 +6,8 @@ each the scene and the text are read back from the page: the ellipsoid's placeme
 three.js object viser draws (found through the page's React tree), the deflection from the
 panel's text. References: direct stiffkit.cartesian_stiffness / deflection calls at the q the
 page's slider reports, numpy's eigh of C_tt and Pinocchio's forward kinematics. Finally no
-server is left listening. Skipped, saying so, only where Chromium is not installed.
+server is left listening. Skipped, saying so, only where Chromium is not installed (a failure
+instead under ``STIFFKIT_REQUIRE_BROWSER=1``, as ``.ci/run`` sets: tests/browser_required.py).
 """
 
 from __future__ import annotations
@@ -16,14 +17,15 @@ import re
 import shutil
 import time
 
+import browser_required
 import numpy as np
 import pinocchio as pin
 import pytest
 
 import stiffkit
 
-pytest.importorskip("viser", reason="viser is missing: pip install stiffkit[explore]")
-pytest.importorskip("websocket", reason="websocket-client is missing: pip install stiffkit[test]")
+browser_required.require("viser", "viser is missing: pip install stiffkit[explore]")
+browser_required.require("websocket", "websocket-client is missing: pip install stiffkit[test]")
 
 WRENCH = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # N along world x at the tip
 Q0 = np.radians([90.0, -90.0])
@@ -110,7 +112,7 @@ def math_floor_log10(x: float) -> int:
 @pytest.fixture(scope="module")
 def browser():
     if shutil.which("chromium") is None:
-        pytest.skip("Debian chromium not installed: run .ci/setup-browser.sh")
+        browser_required.unavailable("Debian chromium not installed: run .ci/setup-browser.sh")
     from stiffkit.viz.browser import Browser
 
     b = Browser(width=900, height=800, timeout=120.0)

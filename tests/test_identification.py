@@ -174,16 +174,16 @@ def test_fanuc_fit_of_real_data(fanuc, fanuc_data):
     """A plain fit of the 43 real samples: rank 6, condition 3.49, residual RMS 0.372 mm.
 
     The values equal numpy's lstsq on the DH observation matrix. Against the published values
-    (the data README's reading: "joint 2 and joint 6 differ most"): J2 comes out 2.72e6 (published 4.13e6, −34 %)
-    and J6 2.06e5 (published 7.96e4, +159 %); both published values lie outside (J2 just) the
-    95 % intervals of this fit. Plausible: J6 is the least excited joint (the loads are pure
-    forces through a 0.4 m tool offset, relative standard error 48 %), and J2 and J3 are
-    parallel horizontal axes whose estimates correlate at −0.78; moreover the R-2000iC drives J3
-    through a parallelogram (model q3 = −(θ2 + θ3)), so a diagonal compliance of the motors is
-    not diagonal in the model coordinates, and link bending, absent from this model, loads the
-    long-lever joints J2 and J3 most. The fit also predicts the data better than the published
-    values (mean error 0.309 mm vs the 0.371 mm of this project's reproduction), as least
-    squares must.
+    (the data README's reading: "joint 2 and joint 6 differ most"): J2 comes out 2.72e6
+    (published 4.13e6, −34 %) and J6 2.06e5 (published 7.96e4, +159 %); both published values
+    lie outside (J2 just) the 95 % intervals of this fit. Plausible: J6 is the least excited
+    joint (the loads are pure forces through a 0.4 m tool offset, relative standard error 48 %),
+    and J2 and J3 are parallel horizontal axes whose estimates correlate at −0.78; moreover the
+    R-2000iC drives J3 through a parallelogram (model q3 = −(θ2 + θ3)), so a diagonal compliance
+    of the motors is not diagonal in the model coordinates, and link bending, absent from this
+    model, loads the long-lever joints J2 and J3 most. The fit also predicts the data better
+    than the published values (mean error 0.309 mm vs the 0.371 mm of this project's
+    reproduction), as least squares must.
     """
     Q, F, D = fanuc_data
     res = identify_joint_stiffness(fanuc, FANUC_CSV)

@@ -284,9 +284,9 @@ def test_table_v_is_a_welded_frame():
         np.testing.assert_allclose(row["FEA"], d, rtol=0.016)
 
 
-def _worst_table_v_miss(p=rss6.RSS6(), **kwargs) -> float:
+def _worst_table_v_miss(p=None, **kwargs) -> float:
     """Largest |computed - Table V MSA| over all rows and components [m, rad]."""
-    st, centre = rss6.structure(p, **kwargs)
+    st, centre = rss6.structure(rss6.RSS6() if p is None else p, **kwargs)
     C = msa.Analysis(st).node_compliance(centre)
     return max(np.abs(C @ np.concatenate([row["force"], np.zeros(3)]) - row["MSA"]).max()
                for row in rss6.TABLE_V.values())

@@ -26,6 +26,7 @@ import subprocess
 import sys
 import time
 
+import browser_required
 import numpy as np
 import pytest
 
@@ -35,22 +36,7 @@ Q = np.array([0.0, -1.2, 1.5, -1.9, -1.57, 0.0])
 WRENCH = np.array([0.0, 0.0, -100.0, 0.0, 0.0, 0.0])  # N at tool0, world axes
 N_MAP = 150
 
-#: set by .ci/run: in CI a browser test that cannot run is a failure, not a skip
-REQUIRE_BROWSER = os.environ.get("STIFFKIT_REQUIRE_BROWSER") == "1"
-
-
-def _unavailable(why: str):
-    """Skip with ``why`` — or fail, where the browser tests are required (CI)."""
-    if REQUIRE_BROWSER:
-        pytest.fail(f"STIFFKIT_REQUIRE_BROWSER=1 but {why}", pytrace=False)
-    pytest.skip(why, allow_module_level=True)
-
-
-def _require(module: str, why: str):
-    try:
-        return __import__(module)
-    except ImportError:
-        _unavailable(why)
+_unavailable, _require = browser_required.unavailable, browser_required.require
 
 
 _require("meshcat", "meshcat is missing: pip install stiffkit[viz]")
