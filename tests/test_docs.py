@@ -302,8 +302,8 @@ def test_ci_fails_when_the_browser_tests_cannot_run():
     helper = (ROOT / "tests" / "browser_required.py").read_text(encoding="utf-8")
     assert 'os.environ.get("STIFFKIT_REQUIRE_BROWSER") == "1"' in helper
     # every test that drives Chromium goes through the helper, and skips only through it
-    drivers = [p for p in sorted((ROOT / "tests").glob("test_*.py"))
-               if "from stiffkit.viz.browser import" in p.read_text(encoding="utf-8")]
+    drivers = [p for p in sorted((ROOT / "tests").glob("test_*.py")) if p.name != "test_docs.py"
+               and "from stiffkit.viz.browser import" in p.read_text(encoding="utf-8")]
     assert {p.name for p in drivers} >= {"test_viz_browser.py", "test_explorer_browser.py"}
     for path in drivers:
         text = path.read_text(encoding="utf-8")
