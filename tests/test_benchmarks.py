@@ -85,9 +85,10 @@ def test_stored_report_is_a_full_run_of_the_current_benchmark(name):
     benchmarks/_report.py), by a full run (not --quick), and says where it ran."""
     report = _report(name)
     header = dict(re.findall(r"^# ([\w ()1-]+): (.*)$", report, re.M))
+    stated = re.match(r"`([^`]*)`", _bullets()[name]).group(1)  # the bullet's command
     assert header["script sha256"] == _digest(name), (
-        f"benchmarks/results/{name}.txt was written by another version of benchmarks/{name}.py:"
-        f" rerun `python benchmarks/{name}.py` and refresh the README from its report")
+        f"benchmarks/results/{name}.txt was written by another version of benchmarks/{name}.py"
+        f" or benchmarks/_report.py: rerun `{stated}` and refresh the README from its report")
     assert header["command"].startswith(f"python benchmarks/{name}.py")
     assert "--quick" not in header["command"]
     assert "CPUs" in header["machine"] and "load average (1 min) at the end" in header
