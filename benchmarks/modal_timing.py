@@ -10,22 +10,30 @@ Measures, on example-robot-data's UR5 with its bundled spec, in one process:
    directional indices and without) against the ``joints`` stiffness map on the same samples
    (target: at least 0.3x its throughput).
 
-Runs alternate and the best of ``--repeat`` is kept (the machine may be shared). ``--quick``
-divides the map size by 10; ``--json`` prints the numbers as JSON.
+Runs alternate and the best of ``--repeat`` is kept (the machine may be shared); the whole set
+runs ``--rounds`` times and every figure is printed as the range over the rounds (each ratio
+taken within one round). A full run writes its report to ``benchmarks/results/modal_timing.txt``
+(``--out``), headed by the command, the machine and its load, which the README quotes
+(``tests/test_benchmarks.py`` checks every README figure is in it). ``--quick`` divides the map
+size by 10 and stores nothing; ``--json`` prints the numbers of every round as JSON.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 import stiffkit
 from stiffkit.maps import SobolSampler, stiffness_map
 from stiffkit.modal import first_frequency_map
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _report import RESULTS, Report, span  # noqa: E402
 
 Q = np.array([0.3, -1.2, 1.5, -1.9, -1.57, 0.4])
 
@@ -79,30 +87,45 @@ def maps(n: int, repeat: int) -> dict:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="map size / 10")
-    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--quick", action="store_true", help="map size / 10, nothing stored")
+    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--rounds", type=int, default=2, help="runs of the whole set")
     p.add_argument("--json", action="store_true")
+    p.add_argument("--out", type=Path, help="report file (default for a full run: "
+                   "benchmarks/results/modal_timing.txt)")
     args = p.parse_args(argv)
-    res = {"cpu_count": os.cpu_count(), "load_average": os.getloadavg(),
-           "single": single_pose(args.repeat),
-           "maps": maps(100_000 // (10 if args.quick else 1), args.repeat)}
+    if not args.json:  # the header (machine, load at the start) before the runs
+        out = args.out or (None if args.quick else RESULTS / "modal_timing.txt")
+        report = Report(Path(__file__), sys.argv[1:] if argv is None else list(argv), out,
+                        packages=("numpy", "scipy", "pin"))
+    rounds = [{"single": single_pose(args.repeat),
+               "maps": maps(100_000 // (10 if args.quick else 1), args.repeat)}
+              for _ in range(args.rounds)]
     if args.json:
-        print(json.dumps(res, indent=1))
+        print(json.dumps(rounds, indent=1))
         return 0
-    s, m = res["single"], res["maps"]
-    print(f"UR5, one process, best of {args.repeat} (load average "
-          f"{res['load_average'][0]:.1f} on {res['cpu_count']} cores):")
+
+    def over(part, key, fmt="{:.3g}", unit=""):
+        return span([r[part][key] for r in rounds], fmt, unit)
+
+    def ratio(a, b):
+        return span([r["single"][a] / r["single"][b] for r in rounds], "{:.2g}")
+
+    report(f"UR5, one process, best of {args.repeat}, {args.rounds} rounds (ranges over them):")
     for method, target in (("joints", "under 100 us"), ("vjm", "under 2 ms"), ("msa", "")):
-        print(f"  modal {method:<6} {s['modal_' + method]:9.1f} us   cartesian_stiffness "
-              f"{s['cartesian_' + method]:9.1f} us   ratio "
-              f"{s['modal_' + method] / s['cartesian_' + method]:5.2f}x"
-              + (f"   (target {target})" if target else ""))
-    print(f"  modal vjm, mass='beams' (4 elements per beam piece) {s['modal_vjm_beams']:9.1f} us")
-    print(f"first-frequency map, {m['n']} samples: {m['frequency_s']:.3f} s (with x/y/z), "
-          f"{m['frequency_first_only_s']:.3f} s (first only); joints stiffness map "
-          f"{m['stiffness_joints_s']:.3f} s")
-    print(f"  throughput ratio {m['ratio']:.2f}x with the directional indices, "
-          f"{m['ratio_first_only']:.2f}x first only (target >= 0.3x)")
+        report(f"  modal {method:<6} {over('single', 'modal_' + method, '{:.0f}', 'us'):>12}   "
+               f"cartesian_stiffness {over('single', 'cartesian_' + method, '{:.0f}', 'us'):>12}"
+               f"   ratio {ratio('modal_' + method, 'cartesian_' + method)}x"
+               + (f"   (target {target})" if target else ""))
+    report(f"  modal vjm, mass='beams' (4 elements per beam piece) "
+           f"{over('single', 'modal_vjm_beams', '{:.0f}', 'us')}")
+    report(f"first-frequency map, {rounds[0]['maps']['n']} samples: "
+           f"{over('maps', 'frequency_s', unit='s')} (with x/y/z), "
+           f"{over('maps', 'frequency_first_only_s', unit='s')} (first only); joints stiffness "
+           f"map {over('maps', 'stiffness_joints_s', unit='s')}")
+    report(f"  throughput ratio {over('maps', 'ratio', '{:.2f}')}x with the directional indices, "
+           f"{over('maps', 'ratio_first_only', '{:.2f}')}x first only (target 0.3x)")
+    report.save()
     return 0
 
 
