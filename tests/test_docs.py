@@ -197,8 +197,51 @@ def _one_newton_x(ns):
     assert d.frame == "tip" and d.reference_frame == "LOCAL_WORLD_ALIGNED"  # world axes
 
 
+def _unit_modal_mass(ns):
+    """Tool twists of unit-modal-mass modes: their modal sum Σ ψ ψᵀ / ω² is the static
+    compliance, here against ``cartesian_stiffness`` of the same method (which knows no mass;
+    modes scaled by a would sum to a² C)."""
+    r = ns["r"]
+    psi, w = np.asarray(r.tool_shapes), np.asarray(r.angular_frequencies)
+    assert psi.shape == (6, r.n_modes) and np.all(np.diff(r.frequencies) >= 0)
+    C = stiffkit.cartesian_stiffness(ns["robot"], ns["q"], method="vjm").compliance
+    np.testing.assert_allclose((psi / w**2) @ psi.T + np.asarray(r.residual_compliance), C,
+                               rtol=0, atol=1e-12 * np.abs(C).max())
+
+
+def _mode_1_effective_masses(ns):
+    """Mode 1's effective masses at the tool: 1/ψ_d² of its unit-modal-mass tool twist [kg along
+    x, y, z; kg·m² about them]."""
+    r = ns["r"]
+    psi = np.asarray(r.tool_shapes)[:, 0]
+    np.testing.assert_allclose(np.asarray(r.effective_masses[0]), 1.0 / psi**2, rtol=1e-9)
+
+
+def _receptance_6x6(ns):
+    """H is 6x6 per frequency and tends to the static compliance at low frequency (1 Hz is far
+    below the first mode here)."""
+    H, r = ns["H"], ns["r"]
+    assert np.shape(H.receptance) == (len(H.frequencies), 6, 6)
+    assert H.frequencies[0] == 1 and H.frequencies[-1] == 1000 and r.frequencies[0] > 10
+    C = stiffkit.cartesian_stiffness(ns["robot"], ns["q"], method="vjm").compliance
+    np.testing.assert_allclose(np.abs(H.receptance[0]), np.abs(C), rtol=0,
+                               atol=1e-2 * np.abs(C).max())
+
+
+def _min_dynamic_stiffness(ns):
+    """The smallest 1/|H_zz| over the sweep and its frequency, read off the receptance."""
+    H = ns["H"]
+    kz = 1.0 / np.abs(np.asarray(H.receptance)[:, 2, 2])
+    i = int(np.argmin(kz))
+    np.testing.assert_allclose([ns["k"], ns["f"]], [kz[i], H.frequencies[i]], rtol=1e-12)
+
+
 #: the snippets' comments with a number on lines that print nothing: what checks each
 NOTES = {
+    "smallest 1/|H_zz| [N/m] and where [Hz]": _min_dynamic_stiffness,
+    "mode 1's tool twist [m, rad], unit modal mass": _unit_modal_mass,
+    "mode 1's effective masses at the tool [kg, kg·m²]": _mode_1_effective_masses,
+    "receptance H(ω), 6x6 [m/N, ...]": _receptance_6x6,
     "1 N along world x at the tip": _one_newton_x,
     "eig(C_tt) = (0, 2.25e-5, 3.13e-4) m/N": _eig_ctt,
     "or dict(confidence=0.9, samples=..., seed=...)": _shapes,
