@@ -58,11 +58,7 @@ SCRIPTS = sorted(p.stem for p in BENCHMARKS.glob("*.py") if not p.stem.startswit
 #: benchmarks whose README figures are not yet backed by a stored report of the current script,
 #: with why: strict xfail, so an entry must go as soon as its report is stored and matches (the
 #: tests then XPASS and fail). Refresh: run the command of the README bullet, then quote it.
-PENDING = {
-    "msa_scaling": "its full run (to 99,970 elements, all OpenSees systems) was not run on the "
-                   "shared 2-core machine; the README bullet still quotes an earlier version's "
-                   "run: `python benchmarks/msa_scaling.py --peers-100k` on a quiet machine",
-}
+PENDING: dict[str, str] = {}
 
 
 def _marks(name):
