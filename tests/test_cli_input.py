@@ -209,3 +209,23 @@ def test_screenshot_checks_websocket_first(capsys, monkeypatch, tmp_path):
     code, out, err = run(capsys, "view", "planar_2r", "--q-deg", "90,-90", "--screenshot",
                          tmp_path / "s.png")
     assert code == 2 and out == "" and "pip install stiffkit[viz]" in err
+
+
+@pytest.mark.parametrize("argv", [
+    ["identify", "fanuc_r2000ic", "--measurements", "urdf/fanuc_r2000ic.measurements.csv",
+     "--plot-residuals", "{missing}"],
+    ["optimize", "examples/arm_sizing.toml", "--plot", "{missing}"],
+    ["modal", "ur5", "--q-deg", "0,-69,86,-109,-90,0", "--damping", "0.02", "--frf", "1:100",
+     "--plot", "{missing}"],
+    ["posture", "ur5", "--at-q-deg", "0,-69,86,-109,-90,0", "--plot", "{missing}"],
+])
+def test_picture_outputs_in_a_missing_folder_are_refused_before_the_work(argv, capsys,
+                                                                         tmp_path, monkeypatch):
+    """A plot path whose folder does not exist: one line, exit 2, before the fit, the GA or
+    the scan (was a FileNotFoundError traceback from savefig after the work)."""
+    from pathlib import Path
+
+    monkeypatch.chdir(Path(__file__).resolve().parents[1])
+    missing = str(tmp_path / "no_such_folder" / "out.png")
+    code, _, err = run(capsys, *[a.format(missing=missing) for a in argv])
+    assert code == 2 and err.count("\n") == 1 and "does not exist" in err, err

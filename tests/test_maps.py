@@ -232,6 +232,27 @@ def test_grid_sampler_order_and_values(planar):
     assert g.shape(planar) == (4, 3)
 
 
+def test_one_count_grid_is_that_count_on_every_joint(ur5, tmp_path, capsys):
+    """``GridSampler(k)`` (``--grid k``, "the same for every joint") is the full k**nv grid,
+    the same map as ``GridSampler([k] * nv)``; it drew k samples before (the count taken
+    before the robot's joints were known) and map-plot then failed to reshape the grid."""
+    from stiffkit.cli import main
+    from stiffkit.modal import first_frequency_map
+
+    one, full = GridSampler(2), GridSampler([2] * ur5.nv)
+    assert one.count(ur5) == full.count(ur5) == 2**ur5.nv
+    a = stiffness_map(ur5, one, progress=False)
+    b = stiffness_map(ur5, full, progress=False)
+    assert a.sizes["sample"] == 2**ur5.nv
+    np.testing.assert_array_equal(a["compliance"].values, b["compliance"].values)
+    f = first_frequency_map(ur5, one)
+    assert np.asarray(f["first_frequency"]).size == 2**ur5.nv
+    out = tmp_path / "g.nc"
+    assert main(["map", "ur5", "--grid", "2", "--out", str(out), "--no-progress"]) == 0
+    assert f"{2**ur5.nv} samples" in capsys.readouterr().err
+    assert main(["map-plot", str(out), "--out", str(tmp_path / "g.png")]) == 0
+
+
 @pytest.mark.parametrize("bad", [0, -3, 2.5, True])
 def test_sample_count_must_be_positive(bad):
     with pytest.raises(InputError, match="positive integer"):

@@ -106,3 +106,30 @@ def test_errors_are_one_line(capsys, argv, match):
     assert code == 2
     assert err.startswith("stiffkit: error:") and match in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_outputs_are_checked_before_the_work(capsys, tmp_path):
+    """A joints CSV or plot in a missing folder, or a folder given as the file: one line, exit
+    2, before any IK (was a FileNotFoundError / IsADirectoryError traceback after the work);
+    an existing joints CSV needs --overwrite, like every data file the CLI writes."""
+    csv = tmp_path / "p.csv"
+    csv.write_text("x [m], y [m], z [m], ax [1], ay [1], az [1]\n0.4,0.1,0.3,0,0,-1\n"
+                   "0.4,0.12,0.3,0,0,-1\n", encoding="utf-8")
+    missing = str(tmp_path / "no" / "j.csv")
+    cases = [
+        (["path", "ur5", "--csv", str(csv), "--out-joints", missing], "does not exist"),
+        (["path", "ur5", "--csv", str(csv), "--out-joints", str(tmp_path)], "is a directory"),
+        (["path", "ur5", "--csv", str(csv), "--plot", missing[:-3] + "png"], "does not exist"),
+        (["posture", "ur5", "--at-q-deg", "0,-69,86,-109,-90,0", "--plot",
+          missing[:-3] + "png"], "does not exist"),
+    ]
+    for argv, match in cases:
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and err.count("\n") == 1 and match in err, (argv, err)
+    out = tmp_path / "j.csv"
+    assert run(capsys, "path", "ur5", "--csv", str(csv), "--out-joints", str(out))[0] == 0
+    first = out.read_bytes()
+    code, _, err = run(capsys, "path", "ur5", "--csv", str(csv), "--out-joints", str(out))
+    assert code == 2 and "pass --overwrite" in err and out.read_bytes() == first
+    assert run(capsys, "path", "ur5", "--csv", str(csv), "--out-joints", str(out),
+               "--overwrite")[0] == 0

@@ -39,8 +39,10 @@ def optimize_command(args) -> int:
     """Run ``stiffkit optimize`` with parsed ``args``; returns the exit code."""
     import contextlib
 
+    from .._cli_args import check_output
     from .study import optimize_design
 
+    check_output(args.plot, overwrite=True)  # a picture: replaced, but checked before the GA
     with contextlib.redirect_stdout(sys.stderr) if args.progress else contextlib.nullcontext():
         outcome = optimize_design(args.config, seed=args.seed, progress=args.progress)
     if args.json:

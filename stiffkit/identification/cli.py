@@ -27,6 +27,7 @@ def identify_command(args) -> int:
     from .spec_writer import identified_spec_toml
 
     out = check_output(args.output, overwrite=args.overwrite)
+    check_output(getattr(args, "plot_residuals", None), overwrite=True)  # before the fit
     robot = _load(args)
     result = identify_joint_stiffness(
         robot, args.measurements, frame=args.frame, components=args.components,

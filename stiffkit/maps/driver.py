@@ -145,7 +145,7 @@ def _attributes(robot, recipe, sampler, kernel, wrench, payload) -> dict:
         "format": FORMAT_VERSION, "urdf": recipe.urdf_sha256, "spec": recipe.spec_sha256,
         "method": kernel.method, "frame": kernel.frame, "reference_frame": LOCAL_WORLD_ALIGNED,
         "wrench": None if kernel.wrench is None else kernel.wrench.tolist(),
-        "payload": payload, "sampler": sampler.fingerprint(robot), "n": sampler.n,
+        "payload": payload, "sampler": sampler.fingerprint(robot), "n": sampler.count(robot),
         "stiffkit": __version__, "pinocchio": pin.__version__,
     }
     if kernel.uncertainty:
@@ -328,7 +328,7 @@ def _run(*, robot, sampler, kernel, recipe, attrs, schema, store, chunk_size, wo
          scheduler, progress, resume: bool = True):
     """Cut the samples into chunks, run those not finished yet (saving each to ``store``
     when there is one), and assemble the map."""
-    n = sampler.n
+    n = sampler.count(robot)
     recorded = None
     if store is not None:
         old = store.request() if resume else None

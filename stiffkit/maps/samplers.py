@@ -152,6 +152,11 @@ class Sampler(ABC):
         """A string that differs whenever the configurations differ (for resuming)."""
         return self.describe()
 
+    def count(self, robot: Robot) -> int:
+        """Number of configurations drawn for ``robot`` (``n``; a one-count grid depends on
+        the robot's joint count)."""
+        return self.n
+
     def check(self, robot: Robot) -> None:  # noqa: B027 - optional hook, nothing by default
         """Raise :class:`InputError` if the sampler cannot sample this robot."""
 
@@ -292,7 +297,8 @@ class GridSampler(Sampler):
     Attributes
     ----------
     n : int
-        Number of grid points (the product of the counts).
+        Number of grid points (the product of the counts given; a single count is expanded
+        to every joint by :meth:`count`, which is what a map draws).
     """
 
     points: Any
@@ -366,6 +372,11 @@ class GridSampler(Sampler):
     def shape(self, robot: Robot) -> tuple[int, ...]:
         """Grid shape, one count per joint."""
         return tuple(len(v) for v in self.values(robot))
+
+    def count(self, robot: Robot) -> int:
+        """Number of grid points for ``robot``: a single count ``k`` is ``k**nv`` points."""
+        return int(np.prod([e if isinstance(e, int) else e.size
+                            for e in self._expanded(robot)]))
 
     def check(self, robot: Robot) -> None:
         self.values(robot)

@@ -219,8 +219,9 @@ def first_frequency_map(robot: Robot, configurations, *, method: str = "joints",
     kernel = MapKernel(method, frame, None, frequencies=True, payload=payload or 0.0,
                        armature=armature, directions=directions, stiffness=stiffness)
     sampler.check(robot)
-    parts = [compute_block(robot, sampler.block(robot, a, min(a + chunk, sampler.n)), kernel)
-             for a in range(0, sampler.n, chunk)]
+    n = sampler.count(robot)
+    parts = [compute_block(robot, sampler.block(robot, a, min(a + chunk, n)), kernel)
+             for a in range(0, n, chunk)]
     arrays = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     schema = variable_schema(robot, deflection=False, frequencies=True, stiffness=stiffness,
                              directions=directions)

@@ -15,7 +15,7 @@ import sys
 
 import numpy as np
 
-from .._cli_args import number_list
+from .._cli_args import add_overwrite_flag, check_output, number_list
 from .._cli_joints import degree_coordinates
 from ..errors import InputError
 
@@ -184,6 +184,7 @@ def add_task_parsers(sub) -> None:
     s.add_argument("--out-joints", metavar="CSV",
                    help="write the commanded (with --compensate) or chosen joints")
     s.add_argument("--plot", metavar="PNG", help="deflection and free angle along the path")
+    add_overwrite_flag(s)
     s.add_argument("--every", type=int, default=1, help="print every N-th waypoint")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.set_defaults(func=_path)
@@ -228,6 +229,7 @@ def _ik(args) -> int:
 def _posture(args) -> int:
     from .posture import optimize_posture
 
+    check_output(args.plot, overwrite=True)  # a picture: replaced, but checked before the work
     robot = _robot(args)
     T, q_at = _target(args, robot)
     ref = q_at if args.reference_q_deg is None else degree_coordinates(
@@ -249,6 +251,8 @@ def _path(args) -> int:
     from .csvfiles import read_joints, write_joints
     from .path import plan_path
 
+    check_output(args.out_joints, overwrite=args.overwrite)  # before the work
+    check_output(args.plot, overwrite=True)
     robot = _robot(args)
     if args.loaded and not args.compensate:
         raise InputError("--loaded applies to --compensate")
