@@ -218,14 +218,23 @@ def test_screenshot_checks_websocket_first(capsys, monkeypatch, tmp_path):
     ["modal", "ur5", "--q-deg", "0,-69,86,-109,-90,0", "--damping", "0.02", "--frf", "1:100",
      "--plot", "{missing}"],
     ["posture", "ur5", "--at-q-deg", "0,-69,86,-109,-90,0", "--plot", "{missing}"],
+    ["map-plot", "{map}", "--out", "{missing}"],
+    ["map-plot", "{map}", "--out", "{folder}"],
 ])
 def test_picture_outputs_in_a_missing_folder_are_refused_before_the_work(argv, capsys,
                                                                          tmp_path, monkeypatch):
-    """A plot path whose folder does not exist: one line, exit 2, before the fit, the GA or
-    the scan (was a FileNotFoundError traceback from savefig after the work)."""
+    """A plot path whose folder does not exist, or a folder: one line, exit 2, before the fit,
+    the GA or the scan (was a FileNotFoundError traceback from savefig after the work; map-plot
+    'wrote' a folder)."""
     from pathlib import Path
 
     monkeypatch.chdir(Path(__file__).resolve().parents[1])
     missing = str(tmp_path / "no_such_folder" / "out.png")
-    code, _, err = run(capsys, *[a.format(missing=missing) for a in argv])
-    assert code == 2 and err.count("\n") == 1 and "does not exist" in err, err
+    names = dict(missing=missing, folder=str(tmp_path), map=str(tmp_path / "m.nc"))
+    if "map-plot" in argv:
+        assert main(["map", "planar_2r", "--grid", "3", "--out", names["map"],
+                     "--no-progress"]) == 0
+        capsys.readouterr()
+    code, _, err = run(capsys, *[a.format(**names) for a in argv])
+    why = "is a directory" if "{folder}" in argv else "does not exist"
+    assert code == 2 and err.count("\n") == 1 and why in err, err

@@ -15,7 +15,7 @@ import threading
 from contextlib import contextmanager
 from pathlib import Path
 
-from .._cli_args import number_list
+from .._cli_args import check_output, number_list
 from ..errors import InputError
 
 __all__ = ["add_map_parsers", "map_command", "map_plot_command", "Terminated"]
@@ -169,10 +169,11 @@ def map_plot_command(args) -> int:
     mpl.use("Agg")
     from .plots import plot_map
 
+    out = Path(args.out) if args.out else Path(args.file).with_suffix(".png")
+    check_output(out, overwrite=True)  # a picture: replaced, but checked before the work
     ds = load_map(args.file)
     try:
         check_index(ds, args.index)
-        out = Path(args.out) if args.out else Path(args.file).with_suffix(".png")
         fig = plot_map(ds, args.index, log=not args.linear)
         fig.savefig(out, dpi=120)
         require("matplotlib.pyplot", needed_for="stiffkit map-plot").close(fig)
