@@ -21,8 +21,8 @@ import sys
 from ._paths import check_output
 from .errors import InputError
 
-__all__ = ["ArgumentParser", "number_list", "finite_float", "plain_int", "check_output",
-           "add_overwrite_flag"]
+__all__ = ["ArgumentParser", "number_list", "integer_list", "finite_float", "plain_int",
+           "check_output", "add_overwrite_flag"]
 
 _DECIMAL = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
 _INTEGER = re.compile(r"[+-]?\d+")
@@ -62,6 +62,17 @@ def number_list(text: str, what: str) -> list[float]:
             raise InputError(f"{what}: expected comma-separated numbers, got {text!r} "
                              f"({problem})")
     return [float(t) for t in tokens]
+
+
+def integer_list(text: str, what: str) -> list[int]:
+    """``"10,5,3"`` as ints (digits with an optional sign, as :func:`plain_int`; spaces and
+    empty entries ignored); :class:`InputError` naming ``what`` for anything else."""
+    tokens = [t for t in str(text).replace(" ", "").split(",") if t != ""]
+    bad = [t for t in tokens if not (t.isascii() and _INTEGER.fullmatch(t))]
+    if bad:
+        raise InputError(f"{what}: expected comma-separated integers, got {text!r} "
+                         f"({bad[0]!r} is not a plain integer such as 10)")
+    return [int(t) for t in tokens]
 
 
 def finite_float(text: str) -> float:

@@ -15,7 +15,7 @@ import threading
 from contextlib import contextmanager
 from pathlib import Path
 
-from .._cli_args import check_output, number_list
+from .._cli_args import check_output, integer_list, number_list
 from ..errors import InputError
 
 __all__ = ["add_map_parsers", "map_command", "map_plot_command", "Terminated"]
@@ -52,12 +52,7 @@ def _signals_like_ctrl_c():
 
 
 def _ints(text: str, what: str) -> list[int]:
-    tokens = [v for v in text.replace(" ", "").split(",") if v != ""]
-    bad = [v for v in tokens if not v.lstrip("+").isdigit() or not v.isascii()]
-    if bad:
-        raise InputError(f"{what}: expected comma-separated integers, got {text!r} "
-                         f"({bad[0]!r} is not a plain integer such as 10)")
-    values = [int(v) for v in tokens]
+    values = integer_list(text, what)
     if not values or any(v <= 0 for v in values):
         raise InputError(f"{what}: counts must be positive integers, got {text!r}")
     return values
