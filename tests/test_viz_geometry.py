@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import sys
 
+import feature_arm
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -224,9 +225,6 @@ def test_ghost_under_self_weight_moves_by_the_deflection_to_first_order(gravity,
     deflection that :func:`stiffkit.deflection` prints, to first order in X (the error halves
     with X). Spatial arm with offsets, tilted frames, polyline, bearings and shear
     (tests/feature_arm.py); before the fix the ghost missed by 83 % of δx."""
-    sys.path.insert(0, str(__import__("pathlib").Path(__file__).parent))
-    import feature_arm
-
     robot = feature_arm.load()
     q = np.zeros(robot.nq) + 0.05 * np.random.default_rng(1).standard_normal(robot.nq)
     d = stiffkit.deflection(robot, q, wrench, method="vjm", gravity=gravity)
@@ -249,9 +247,6 @@ def test_load_response_deformations_are_the_element_compliance_times_the_wrench(
     """For a tip wrench alone an element's own deformation is u_e = C_e X_eᵀ w (the formula of
     stiffkit.viz.ghost.element_deformations) — a second route to
     LoadResponse.deformations, which walks the loads piece by piece."""
-    sys.path.insert(0, str(__import__("pathlib").Path(__file__).parent))
-    import feature_arm
-
     from stiffkit.stiffness import _load_response
     from stiffkit.viz.ghost import element_deformations
 
