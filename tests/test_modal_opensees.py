@@ -14,20 +14,12 @@ OpenSeesPy runs in a subprocess with ``LD_LIBRARY_PATH=<site-packages>/openseesp
 
 import numpy as np
 import pytest
-from opensees_peer import run_opensees
+from opensees_peer import NODES, run_opensees
 
 import stiffkit
 from stiffkit.modal import modal
 
-SCRIPT = r"""
-import json, sys
-import openseespy.opensees as ops
-
-m = json.load(sys.stdin)
-ops.wipe()
-ops.model("basic", "-ndm", 3, "-ndf", 6)
-for i, xyz in enumerate(m["nodes"]):
-    ops.node(i, *xyz)
+SCRIPT = NODES + r"""
 for node in m["fix"]:
     ops.fix(node, 1, 1, 1, 1, 1, 1)
 for e, el in enumerate(m["elements"]):
