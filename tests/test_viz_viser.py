@@ -71,16 +71,6 @@ def _listening(port: int) -> set[str]:
 
 
 @pytest.fixture(scope="module")
-def ur5():
-    return stiffkit.load_robot("ur5")
-
-
-@pytest.fixture(scope="module")
-def planar():
-    return stiffkit.load_robot("planar_2r")
-
-
-@pytest.fixture(scope="module")
 def both_backends(ur5):
     """One SceneOverlays (vjm, both ellipsoids, 100 N and 5 N·m) drawn by both backends."""
     from stiffkit.viz import Viewer
