@@ -11,7 +11,7 @@ import numbers
 
 from .errors import InputError
 
-__all__ = ["positive_number"]
+__all__ = ["positive_number", "payload_mass"]
 
 
 def positive_number(name: str, value, unit: str = "", *, allow_zero: bool = False) -> float:
@@ -46,3 +46,21 @@ def positive_number(name: str, value, unit: str = "", *, allow_zero: bool = Fals
     if not math.isfinite(out) or not (out >= 0.0 if allow_zero else out > 0.0):
         raise InputError(f"{name} must be a finite {kind} number{unit_text}, got {value!r}")
     return out
+
+
+def payload_mass(value) -> float:
+    """A payload [kg] as a float: a number (not a bool), finite and ``>= 0``.
+
+    Raises :class:`InputError` ``"payload must be a mass in kg, got ..."`` for what is not a
+    number, ``"payload must be a non-negative mass in kg, got ..."`` for a negative, NaN or
+    infinite one (the wording of every API that takes a payload).
+    """
+    if isinstance(value, bool):
+        raise InputError(f"payload must be a mass in kg, got {value!r}")
+    try:
+        m = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"payload must be a mass in kg, got {value!r}") from None
+    if not (math.isfinite(m) and m >= 0.0):
+        raise InputError(f"payload must be a non-negative mass in kg, got {value!r}")
+    return m

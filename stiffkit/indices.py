@@ -51,6 +51,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._checks import payload_mass
 from .errors import InputError, SingularStiffness
 
 __all__ = [
@@ -316,9 +317,7 @@ def scalar_indices(C) -> dict[str, np.ndarray]:
 def payload_deflection(C, payload, *, gravity=(0.0, 0.0, -9.81)) -> np.ndarray:
     """Deflection [m, rad] (..., 6) under a rated payload ``payload`` [kg] at the frame origin,
     its weight ``m g`` along ``gravity`` [m/s²] (world-aligned compliances)."""
-    m = float(payload)
-    if not (np.isfinite(m) and m >= 0):
-        raise InputError(f"payload must be a non-negative mass in kg, got {payload!r}")
+    m = payload_mass(payload)
     w = np.zeros(6)
     w[:3] = m * np.asarray(gravity, dtype=float)
     return _as_compliance(C) @ w

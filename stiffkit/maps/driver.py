@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._checks import payload_mass
 from .._optional import require
 from ..errors import InputError, NotImplementedMethod
 from ..frames import LOCAL_WORLD_ALIGNED
@@ -70,13 +71,7 @@ def _total_wrench(wrench, payload) -> np.ndarray | None:
         return None
     w = np.zeros(6) if wrench is None else np.array(as_wrench(wrench))
     if payload is not None:
-        try:
-            m = float(payload)
-        except (TypeError, ValueError):
-            raise InputError(f"payload must be a mass in kg, got {payload!r}") from None
-        if not (math.isfinite(m) and m >= 0):
-            raise InputError(f"payload must be a non-negative mass in kg, got {payload!r}")
-        w[:3] += m * np.asarray(GRAVITY)
+        w[:3] += payload_mass(payload) * np.asarray(GRAVITY)
     return w
 
 

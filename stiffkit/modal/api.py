@@ -15,6 +15,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .._checks import payload_mass
 from ..errors import ClosureIgnoredWarning, InputError, MissingInertia, SpecMissing
 from ..frames import LOCAL_WORLD_ALIGNED, as_reference_frame
 from ..methods.joints import joint_compliances
@@ -57,16 +58,7 @@ def _check_options(robot, method, mass, gravity, beam_mass, beam_elements, paylo
     if isinstance(beam_elements, bool) or not isinstance(beam_elements, (int, np.integer)) \
             or beam_elements < 1:
         raise InputError(f"beam_elements must be a positive integer, got {beam_elements!r}")
-    if payload is None:
-        payload = 0.0
-    if isinstance(payload, bool):
-        raise InputError(f"payload must be a mass in kg, got {payload!r}")
-    try:
-        payload = float(payload)
-    except (TypeError, ValueError):
-        raise InputError(f"payload must be a mass in kg, got {payload!r}") from None
-    if not (np.isfinite(payload) and payload >= 0.0):
-        raise InputError(f"payload must be a non-negative mass in kg, got {payload!r}")
+    payload = 0.0 if payload is None else payload_mass(payload)
     if robot.spec is None:
         joint_compliances(robot)  # raises SpecMissing with the how-to
     if mass == "beams" and not beam_links(robot, "beams"):

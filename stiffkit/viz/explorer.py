@@ -35,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._checks import payload_mass
 from ..errors import ClosureIgnoredWarning, InputError, StiffkitError
 from ..frames import LOCAL, LOCAL_WORLD_ALIGNED
 from .readout import joint_unit, joint_value, q_text, readout
@@ -119,9 +120,7 @@ class Explorer:
         w = np.zeros(6) if wrench is None else as_wrench(wrench)
         if gravity not in _GRAVITY.values():
             raise InputError(f"gravity must be None, 'lumped' or 'distributed', got {gravity!r}")
-        payload = float(payload)
-        if not (math.isfinite(payload) and payload >= 0):
-            raise InputError(f"payload must be a non-negative mass in kg, got {payload!r}")
+        payload = payload_mass(payload)
         self._spec_path = Path(spec) if spec is not None else (
             Path(robot.spec.source) if robot.spec is not None and robot.spec.source else None)
         self._initial = dict(q=self._start_coords(q), method=method, frame=frame, axes=rf,
